@@ -1,0 +1,1 @@
+# simulator (owned by the sim helper)
