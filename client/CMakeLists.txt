@@ -1,1 +1,2 @@
 # client targets
+add_subdirectory(cli)

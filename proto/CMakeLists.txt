@@ -1,1 +1,34 @@
-# proto targets
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+set(ORCHARD_PROTOS
+  orchard/v1/orchard.proto
+  orchard/v1/upload.proto
+  orchard/v1/session.proto
+  orchard/v1/job.proto
+  orchard/v1/query.proto
+  orchard/v1/token.proto)
+
+add_library(orchard_proto STATIC ${ORCHARD_PROTOS})
+target_link_libraries(orchard_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_include_directories(orchard_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET orchard_proto LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET orchard_proto LANGUAGE grpc
+  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  PLUGIN "protoc-gen-grpc=\$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+
+# Clients and tests use the standard health service (not visible through reflection in 1.51).
+set(HEALTH_PROTO_DIR /usr/share/grpc-proto)
+add_library(grpc_health_proto STATIC ${HEALTH_PROTO_DIR}/grpc/health/v1/health.proto)
+target_link_libraries(grpc_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_include_directories(grpc_health_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET grpc_health_proto LANGUAGE cpp
+  IMPORT_DIRS ${HEALTH_PROTO_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET grpc_health_proto LANGUAGE grpc
+  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  PLUGIN "protoc-gen-grpc=\$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+  IMPORT_DIRS ${HEALTH_PROTO_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})

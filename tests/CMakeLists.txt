@@ -1,1 +1,6 @@
 add_subdirectory(sim)
+option(ORCHARD_BUILD_TESTS "Build the unit and integration tests" ON)
+if(ORCHARD_BUILD_TESTS)
+  add_subdirectory(unit)
+  add_subdirectory(integration)
+endif()

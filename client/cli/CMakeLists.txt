@@ -1,0 +1,38 @@
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+# Streamed SHA-256 of a file (also used by the integration tests).
+add_library(orchard_sha256 STATIC sha256_file.cc)
+target_include_directories(orchard_sha256 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(orchard_sha256 PUBLIC absl::status absl::statusor PRIVATE OpenSSL::Crypto)
+orchard_warnings(orchard_sha256)
+
+add_executable(orchard
+  main.cc
+  bag_uploader.cc
+  cli_error.cc
+  client_context.cc
+  date.cc
+  export_format.cc
+  job_format.cc
+  job_watch.cc
+  output.cc
+  progress_bar.cc
+  session_format.cc
+  counts_command.cc
+  export_command.cc
+  inspect_command.cc
+  jobs_command.cc
+  orchards_command.cc
+  sessions_command.cc
+  tokens_command.cc
+  upload_command.cc)
+target_include_directories(orchard PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(orchard PRIVATE
+  orchard_sha256 orchard_proto orchard_bag
+  gRPC::grpc++ protobuf::libprotobuf nlohmann_json::nlohmann_json CLI11::CLI11)
+orchard_warnings(orchard)
+

@@ -1,0 +1,17 @@
+#pragma once
+
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "orchard/v1/query.pb.h"
+
+namespace orchard::cli {
+
+// The `orchard export --format json` document of INTERFACES.md.
+nlohmann::json ExportToJson(const orchard::v1::ExportResponse& response);
+
+// One CSV row per fruit, with a header line.
+void WriteExportCsv(const orchard::v1::ExportResponse& response, std::ostream& out);
+
+}  // namespace orchard::cli

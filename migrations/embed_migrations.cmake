@@ -1,0 +1,11 @@
+# Writes OUT: the migrations as a sorted table {version, name, sql}.
+set(_body "#include \"server/store/embedded_migrations.h\"\n\nnamespace orchard::store {\n\nconst std::vector<Migration>& EmbeddedMigrations() {\n  static const std::vector<Migration> kMigrations = {\n")
+foreach(_f IN LISTS FILES)
+  get_filename_component(_name ${_f} NAME_WE)
+  string(SUBSTRING ${_name} 0 4 _num)
+  math(EXPR _ver "${_num}")
+  file(READ ${_f} _sql)
+  string(APPEND _body "      {${_ver}, \"${_name}\", R\"__sql__(${_sql})__sql__\"},\n")
+endforeach()
+string(APPEND _body "  };\n  return kMigrations;\n}\n\n}  // namespace orchard::store\n")
+file(WRITE ${OUT} "${_body}")

@@ -1,0 +1,37 @@
+# Integration tests: the real orchardd and orchard binaries, started per test.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+add_executable(integration_test
+  api_client.cc
+  cli_runner.cc
+  server_process.cc
+  server_test.cc
+  sqlite_probe.cc
+  test_bags.cc
+  auth_test.cc
+  bad_input_test.cc
+  cli_test.cc
+  lifecycle_test.cc
+  upload_test.cc)
+target_include_directories(integration_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(integration_test PRIVATE
+  ORCHARDD_PATH="$<TARGET_FILE:orchardd>"
+  ORCHARD_CLI_PATH="$<TARGET_FILE:orchard>")
+target_link_libraries(integration_test PRIVATE
+  orchard_proto grpc_health_proto orchard_sha256
+  gRPC::grpc++ protobuf::libprotobuf SQLite::SQLite3 PkgConfig::HTTPLIB
+  nlohmann_json::nlohmann_json Rosbag::storage absl::status absl::statusor
+  GTest::gtest GTest::gmock GTest::gtest_main Threads::Threads)
+orchard_warnings(integration_test)
+# rosbag/bag.h (test_bags.cc) needs the rcpputils/rcutils headers too.
+target_include_directories(integration_test SYSTEM PRIVATE
+  /usr/include/rcpputils /usr/include/rcutils)
+# The tests run the binaries; build them first.
+add_dependencies(integration_test orchardd orchard)
+gtest_discover_tests(integration_test
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS integration)

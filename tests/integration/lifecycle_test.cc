@@ -1,0 +1,140 @@
+// Process lifecycle: kill -9 during a job, SIGTERM, restart on the same data.
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "client/cli/sha256_file.h"
+#include "tests/integration/cli_runner.h"
+#include "tests/integration/server_test.h"
+#include "tests/integration/sqlite_probe.h"
+
+namespace orchard::integration {
+namespace {
+
+// Jobs sleep in every stage, so one is reliably running when the test acts.
+class SlowJobTest : public ServerTest {
+ protected:
+  std::vector<std::string> ServerArgs() const override {
+    return {"--job-stage-delay-ms", "1500"};
+  }
+
+  // Uploads a bag as a session; returns its CreateSessionResponse.
+  v1::CreateSessionResponse StartSession(const std::string& orchard, const std::string& bag) {
+    EXPECT_TRUE(api_->CreateOrchard(orchard).ok());
+    auto upload = api_->UploadFile(orchard, bag);
+    EXPECT_TRUE(upload.ok()) << upload.status();
+    v1::CreateSessionResponse created;
+    if (!upload.ok()) return created;
+    const grpc::Status s = api_->CreateSession(orchard, "2024-06-12", {upload->name()}, &created);
+    EXPECT_TRUE(s.ok()) << StatusText(s);
+    return created;
+  }
+};
+
+TEST_F(SlowJobTest, KilledDuringAJobCompletesAfterRestartWithoutDuplicates) {
+  const std::string bag = MakeBag("crash.bag");
+  const std::string sha = *cli::Sha256File(bag);
+  const v1::CreateSessionResponse created = StartSession("crash", bag);
+  ASSERT_FALSE(created.job().empty());
+
+  auto running = api_->WaitForJob(created.job(), std::chrono::seconds(60),
+                                  v1::JOB_STATE_RUNNING);
+  ASSERT_TRUE(running.ok()) << running.status();
+  server_->Kill();  // SIGKILL: no chance to checkpoint.
+
+  RestartServer();
+  auto job = api_->WaitForJob(created.job(), std::chrono::seconds(180));
+  ASSERT_TRUE(job.ok()) << job.status();
+  EXPECT_EQ(job->state(), v1::JOB_STATE_SUCCEEDED) << job->error().message();
+  EXPECT_GE(job->attempts(), 2);
+
+  // One session, one localization job for it, and each topic recorded once.
+  std::vector<v1::Session> sessions;
+  ASSERT_TRUE(api_->ListSessions("crash", &sessions).ok());
+  ASSERT_EQ(sessions.size(), 1u);
+  EXPECT_EQ(sessions[0].state(), v1::SESSION_STATE_DONE);
+  std::vector<v1::Job> jobs;
+  ASSERT_TRUE(api_->ListJobs("crash", created.session().id(), &jobs).ok());
+  int localize_jobs = 0;
+  for (const auto& j : jobs) localize_jobs += j.kind() == v1::JOB_KIND_LOCALIZE ? 1 : 0;
+  EXPECT_EQ(localize_jobs, 1);
+  auto topics = QueryInt(server_->data_dir() + "/orchard.db",
+                         "SELECT COUNT(*) FROM bag_topics WHERE bag_id = "
+                         "(SELECT id FROM bags WHERE sha256 = ?1)",
+                         sha);
+  ASSERT_TRUE(topics.ok()) << topics.status();
+  EXPECT_EQ(*topics, kTestBagTopics);
+
+  v1::ExportResponse exported;
+  ASSERT_TRUE(api_->Export("crash", &exported).ok());
+  ASSERT_EQ(exported.sessions_size(), 1);
+  EXPECT_EQ(exported.sessions(0).session().id(), created.session().id());
+}
+
+TEST_F(SlowJobTest, CancelStopsARunningJob) {
+  const v1::CreateSessionResponse created = StartSession("cancel", MakeBag("cancel.bag"));
+  ASSERT_FALSE(created.job().empty());
+  auto running = api_->WaitForJob(created.job(), std::chrono::seconds(60),
+                                  v1::JOB_STATE_RUNNING);
+  ASSERT_TRUE(running.ok()) << running.status();
+
+  const CliResult cancel = RunCliAgainst(*server_, {"--json", "jobs", "cancel", created.job()});
+  ASSERT_EQ(cancel.exit_code, 0) << Describe(cancel);
+  const CliResult watch = RunCliAgainst(*server_, {"--json", "jobs", "watch", created.job()});
+  EXPECT_EQ(watch.exit_code, 1) << Describe(watch);
+  const auto job = nlohmann::json::parse(watch.out);
+  EXPECT_EQ(job["state"], "cancelled");
+  EXPECT_THAT(watch.err, ::testing::HasSubstr("orchard: error: job " + created.job()));
+}
+
+class RestartTest : public ServerTest {};
+
+TEST_F(RestartTest, SigtermExitsZeroAndARestartServesTheSameData) {
+  const std::string bag = MakeBag("keep.bag");
+  const CliResult upload = RunCliAgainst(
+      *server_,
+      {"--json", "upload", bag, "--orchard", "keep", "--date", "2024-06-12", "--wait"});
+  ASSERT_EQ(upload.exit_code, 0) << Describe(upload);
+  const auto uploaded = nlohmann::json::parse(upload.out);
+  ASSERT_EQ(uploaded["state"], "succeeded");
+
+  const std::string export_before = ScratchFile("before.json");
+  const CliResult before = RunCliAgainst(
+      *server_, {"export", "--orchard", "keep", "--format", "json", "--out", export_before});
+  ASSERT_EQ(before.exit_code, 0) << Describe(before);
+  const CliResult jobs_before = RunCliAgainst(*server_, {"--json", "jobs", "list"});
+  ASSERT_EQ(jobs_before.exit_code, 0) << Describe(jobs_before);
+  const std::string old_token = server_->admin_token();
+
+  EXPECT_EQ(server_->Terminate(), 0) << server_->Log();
+  RestartServer();
+  EXPECT_EQ(server_->admin_token(), old_token);
+
+  const std::string export_after = ScratchFile("after.json");
+  const CliResult after = RunCliAgainst(
+      *server_, {"export", "--orchard", "keep", "--format", "json", "--out", export_after});
+  ASSERT_EQ(after.exit_code, 0) << Describe(after);
+  std::ifstream a(export_before), b(export_after);
+  const auto json_before = nlohmann::json::parse(a);
+  const auto json_after = nlohmann::json::parse(b);
+  EXPECT_EQ(json_before, json_after);
+  ASSERT_EQ(json_after["sessions"].size(), 1u);
+  EXPECT_EQ(json_after["sessions"][0]["id"], uploaded["session"]);
+
+  const CliResult jobs_after = RunCliAgainst(*server_, {"--json", "jobs", "list"});
+  ASSERT_EQ(jobs_after.exit_code, 0) << Describe(jobs_after);
+  EXPECT_EQ(nlohmann::json::parse(jobs_before.out), nlohmann::json::parse(jobs_after.out));
+
+  // The restarted server still takes new work.
+  TestBagOptions other;
+  other.seed = 5;
+  const CliResult more = RunCliAgainst(
+      *server_, {"--json", "upload", MakeBag("more.bag", other), "--orchard", "keep", "--date",
+                 "2024-06-19", "--wait"});
+  EXPECT_EQ(more.exit_code, 0) << Describe(more);
+}
+
+}  // namespace
+}  // namespace orchard::integration

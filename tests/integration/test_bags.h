@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace orchard::integration {
+
+// A small, valid session bag in the rig's layout: /ouster/points
+// (sensor_msgs/PointCloud2), /spinnaker/image_raw (sensor_msgs/Image),
+// /spinnaker/camera_info (sensor_msgs/CameraInfo), /Odometry (nav_msgs/Odometry).
+struct TestBagOptions {
+  double duration_s = 1.0;
+  double lidar_hz = 10.0;
+  double camera_hz = 10.0;
+  double odometry_hz = 20.0;
+  int points_per_scan = 1024;
+  int image_width = 64;
+  int image_height = 48;
+  // Varies the point and pixel contents, so bags of different seeds differ.
+  uint32_t seed = 1;
+};
+
+// The number of topics WriteTestBag writes.
+inline constexpr int kTestBagTopics = 4;
+
+// Writes the bag; returns its size in bytes (throws on failure).
+int64_t WriteTestBag(const std::string& path, const TestBagOptions& options = {});
+
+// Options for a bag of at least `min_bytes` (grows the point clouds).
+TestBagOptions OptionsForSize(int64_t min_bytes, uint32_t seed);
+
+// `size` bytes of deterministic noise that is not a bag.
+void WriteGarbageFile(const std::string& path, int64_t size, uint32_t seed);
+
+// The first `keep_fraction` of `source`'s bytes (a bag cut off mid-transfer).
+void WriteTruncatedCopy(const std::string& source, const std::string& path, double keep_fraction);
+
+}  // namespace orchard::integration

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+#include "camera_renderer.h"
+#include "knobs.h"
+#include "orchard_model.h"
+
+namespace orchard::sim {
+
+struct FruitMasks {
+  cv::Mat labels;  // CV_16U: 0 background, k = detection k
+  int detections = 0;
+  int missed = 0;
+  int false_positives = 0;
+  int merged = 0;
+};
+
+// What an instance segmentation model would output for a frame: the true visible masks with
+// misses, false positives on leaves, merged touching fruits, boundary leakage and noise.
+FruitMasks MakeFruitMasks(const CameraFrame& frame, const OrchardModel& model,
+                          const SimKnobs& knobs, double typical_radius_px, uint64_t key);
+
+}  // namespace orchard::sim

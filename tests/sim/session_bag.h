@@ -1,0 +1,55 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "absl/status/status.h"
+#include "geometry/camera_model.h"
+#include "geometry/pose.h"
+#include "gps_model.h"
+#include "imu_model.h"
+#include "lidar_scan.h"
+
+namespace rosbag {
+class Bag;
+}
+
+namespace orchard::sim {
+
+struct StaticTransform {
+  std::string parent;
+  std::string child;
+  geometry::Pose parent_from_child;
+};
+
+// A ROS1 bag (LZ4 chunks) with the rig's topics; times are absolute seconds since the epoch.
+class SessionBag {
+ public:
+  SessionBag();
+  ~SessionBag();
+  absl::Status Open(const std::string& path);
+  void Close();
+
+  void WriteStaticTransforms(double time, const std::vector<StaticTransform>& transforms);
+  void WriteScan(double time, const LidarScan& scan);
+  void WriteImu(double time, const ImuSample& sample);
+  void WriteImage(double time, const cv::Mat& rgb, bool bayer);
+  void WriteCameraInfo(double time, const geometry::CameraModel& camera);
+  void WriteMasks(double time, const cv::Mat& labels);
+  void WriteOdometry(double time, const geometry::Pose& odom_from_body,
+                     const Eigen::Vector3d& velocity_body,
+                     const Eigen::Vector3d& angular_velocity_body);
+  void WriteGps(double time, const GpsFix& fix);
+  void WriteMetadata(double time, const std::string& json);
+
+ private:
+  std::unique_ptr<rosbag::Bag> bag_;
+  uint32_t seq_ = 0;
+};
+
+}  // namespace orchard::sim

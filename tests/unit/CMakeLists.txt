@@ -1,0 +1,2 @@
+add_subdirectory(bag)
+add_subdirectory(api)
