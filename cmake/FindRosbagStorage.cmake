@@ -24,7 +24,8 @@ find_package_handle_standard_args(RosbagStorage
 if(RosbagStorage_FOUND AND NOT TARGET Rosbag::storage)
   add_library(Rosbag::storage INTERFACE IMPORTED)
   set_target_properties(Rosbag::storage PROPERTIES
+    # rosbag/bag.h pulls in class_loader, which includes rcpputils and rcutils.
     INTERFACE_INCLUDE_DIRECTORIES
-      "${RosbagStorage_INCLUDE_DIR};/usr/include/pluginlib;/usr/include/class_loader;/usr/include/ament_index_cpp"
+      "${RosbagStorage_INCLUDE_DIR};/usr/include/pluginlib;/usr/include/class_loader;/usr/include/ament_index_cpp;/usr/include/rcpputils;/usr/include/rcutils"
     INTERFACE_LINK_LIBRARIES "${_rosbag_found_libs}")
 endif()

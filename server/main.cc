@@ -28,6 +28,7 @@
 #include "server/server_config.h"
 #include "server/store/blob_store.h"
 #include "server/store/sqlite_store.h"
+#include "spdlog/sinks/stdout_color_sinks.h"
 #include "spdlog/spdlog.h"
 
 namespace orchard::server {
@@ -70,6 +71,7 @@ std::string DefaultWebRoot(const char* argv0) {
 
 int Run(const ServerConfig& config, const char* argv0) {
   if (absl::Status s = config.Validate(); !s.ok()) return Fail(s);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("orchardd"));
   spdlog::set_level(spdlog::level::from_str(config.log_level));
   std::error_code ec;
   std::filesystem::create_directories(config.data_dir, ec);

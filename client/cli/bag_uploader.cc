@@ -43,8 +43,8 @@ std::string BaseName(const std::string& path) {
 
 }  // namespace
 
-BagUploader::BagUploader(const ClientContext& context, std::string orchard,
-                         ProgressBar* progress, UploadOptions options)
+BagUploader::BagUploader(const ClientContext& context, std::string orchard, ProgressBar* progress,
+                         UploadOptions options)
     : context_(context),
       orchard_(std::move(orchard)),
       progress_(progress),
@@ -138,9 +138,9 @@ grpc::Status BagUploader::WriteFrom(const std::string& path, const v1::Upload& u
     if (in.gcount() != want) {
       rpc_context->TryCancel();
       writer->Finish().ok();
-      return grpc::Status(grpc::StatusCode::DATA_LOSS,
-                          path + " changed while uploading (short read at " +
-                              std::to_string(offset) + ")");
+      return grpc::Status(
+          grpc::StatusCode::DATA_LOSS,
+          path + " changed while uploading (short read at " + std::to_string(offset) + ")");
     }
     request.set_write_offset(offset);
     request.set_data(buffer.data(), static_cast<size_t>(want));
@@ -158,8 +158,7 @@ v1::QueryWriteStatusResponse BagUploader::QueryStatus(const std::string& name, i
     v1::QueryWriteStatusRequest request;
     request.set_resource_name(name);
     v1::QueryWriteStatusResponse response;
-    const grpc::Status status =
-        stub_->QueryWriteStatus(context_.Unary().get(), request, &response);
+    const grpc::Status status = stub_->QueryWriteStatus(context_.Unary().get(), request, &response);
     if (status.ok()) return response;
     if (!Resumable(status.error_code()) || *attempts >= options_.max_resumes) {
       context_.Check(status, "query upload status of " + name);

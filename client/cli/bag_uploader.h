@@ -40,8 +40,8 @@ class BagUploader {
 
  private:
   // One Write stream from `offset`; returns its status, the response in `out`.
-  grpc::Status WriteFrom(const std::string& path, const orchard::v1::Upload& upload,
-                         int64_t offset, orchard::v1::WriteResponse* out);
+  grpc::Status WriteFrom(const std::string& path, const orchard::v1::Upload& upload, int64_t offset,
+                         orchard::v1::WriteResponse* out);
   // The committed size after a broken stream (retrying the query itself).
   orchard::v1::QueryWriteStatusResponse QueryStatus(const std::string& name, int* attempts);
 

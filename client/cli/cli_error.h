@@ -1,10 +1,10 @@
 #pragma once
 
+#include <grpcpp/support/status.h>
+
 #include <stdexcept>
 #include <string>
 #include <string_view>
-
-#include <grpcpp/support/status.h>
 
 namespace orchard::cli {
 

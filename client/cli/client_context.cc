@@ -74,9 +74,9 @@ std::unique_ptr<grpc::ClientContext> ClientContext::Unary() const {
   auto context = std::make_unique<grpc::ClientContext>();
   AddCredentials(context.get());
   if (options_.timeout_s > 0) {
-    context->set_deadline(std::chrono::system_clock::now() +
-                          std::chrono::milliseconds(
-                              static_cast<int64_t>(options_.timeout_s * 1000.0)));
+    context->set_deadline(
+        std::chrono::system_clock::now() +
+        std::chrono::milliseconds(static_cast<int64_t>(options_.timeout_s * 1000.0)));
   }
   return context;
 }

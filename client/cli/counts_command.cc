@@ -80,9 +80,8 @@ void AddCountsCommand(CLI::App& app, const GlobalOptions& global, CommandAction&
   cmd->add_option("--by", args->by, "grouping")
       ->check(CLI::IsMember({"tree", "row", "session"}))
       ->capture_default_str();
-  cmd->callback([&action, &global, args] {
-    action = [&global, args] { return RunCounts(global, *args); };
-  });
+  cmd->callback(
+      [&action, &global, args] { action = [&global, args] { return RunCounts(global, *args); }; });
 }
 
 }  // namespace orchard::cli

@@ -48,8 +48,7 @@ int RunExport(const GlobalOptions& global, const ExportArgs& args) {
   v1::ExportRequest request;
   request.set_orchard(args.orchard);
   v1::ExportResponse response;
-  context.Check(stub->Export(context.Unary().get(), request, &response),
-                "export " + args.orchard);
+  context.Check(stub->Export(context.Unary().get(), request, &response), "export " + args.orchard);
 
   std::ostringstream content;
   if (args.format == "json") {
@@ -73,8 +72,8 @@ int RunExport(const GlobalOptions& global, const ExportArgs& args) {
                {"identities", response.identities_size()}},
               std::cout);
   } else {
-    std::cout << "wrote " << args.out << ": " << response.sessions_size() << " sessions, "
-              << fruits << " fruits, " << response.identities_size() << " identities\n";
+    std::cout << "wrote " << args.out << ": " << response.sessions_size() << " sessions, " << fruits
+              << " fruits, " << response.identities_size() << " identities\n";
   }
   return kExitOk;
 }
@@ -89,9 +88,8 @@ void AddExportCommand(CLI::App& app, const GlobalOptions& global, CommandAction&
       ->check(CLI::IsMember({"json", "csv", "geojson", "ply"}))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output file ('-': stdout)")->capture_default_str();
-  cmd->callback([&action, &global, args] {
-    action = [&global, args] { return RunExport(global, *args); };
-  });
+  cmd->callback(
+      [&action, &global, args] { action = [&global, args] { return RunExport(global, *args); }; });
 }
 
 }  // namespace orchard::cli

@@ -81,8 +81,7 @@ void WriteExportCsv(const v1::ExportResponse& response, std::ostream& out) {
         out << ',' << (i < f.position_size() ? Number(f.position(i)) : "");
       }
       out << ',' << Number(f.diameter_m()) << ',' << Number(f.diameter_sigma_m()) << ','
-          << CsvField(f.tree()) << ',' << f.observations() << ',' << CsvField(f.identity())
-          << '\n';
+          << CsvField(f.tree()) << ',' << f.observations() << ',' << CsvField(f.identity()) << '\n';
     }
   }
 }

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <ostream>
-
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "orchard/v1/query.pb.h"
 

@@ -11,20 +11,29 @@ namespace v1 = ::orchard::v1;
 
 std::string JobStateName(v1::JobState state) {
   switch (state) {
-    case v1::JOB_STATE_QUEUED: return "queued";
-    case v1::JOB_STATE_RUNNING: return "running";
-    case v1::JOB_STATE_SUCCEEDED: return "succeeded";
-    case v1::JOB_STATE_FAILED: return "failed";
-    case v1::JOB_STATE_CANCELLED: return "cancelled";
-    default: return "unspecified";
+    case v1::JOB_STATE_QUEUED:
+      return "queued";
+    case v1::JOB_STATE_RUNNING:
+      return "running";
+    case v1::JOB_STATE_SUCCEEDED:
+      return "succeeded";
+    case v1::JOB_STATE_FAILED:
+      return "failed";
+    case v1::JOB_STATE_CANCELLED:
+      return "cancelled";
+    default:
+      return "unspecified";
   }
 }
 
 std::string JobKindName(v1::JobKind kind) {
   switch (kind) {
-    case v1::JOB_KIND_LOCALIZE: return "localize";
-    case v1::JOB_KIND_ASSOCIATE: return "associate";
-    default: return "unspecified";
+    case v1::JOB_KIND_LOCALIZE:
+      return "localize";
+    case v1::JOB_KIND_ASSOCIATE:
+      return "associate";
+    default:
+      return "unspecified";
   }
 }
 
@@ -79,8 +88,7 @@ std::string JobDetailText(const v1::Job& job) {
   out << "id:         " << job.id() << "\n"
       << "kind:       " << JobKindName(job.kind()) << "\n"
       << "state:      " << JobStateName(job.state())
-      << (job.cancel_requested() && !IsTerminal(job.state()) ? " (cancel requested)" : "")
-      << "\n"
+      << (job.cancel_requested() && !IsTerminal(job.state()) ? " (cancel requested)" : "") << "\n"
       << "orchard:    " << job.orchard() << "\n"
       << "session:    " << job.session() << "\n"
       << "stage:      " << job.progress().stage() << "\n"

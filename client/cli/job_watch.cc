@@ -32,10 +32,11 @@ class JobProgressPrinter {
   void Show(const v1::Job& job) {
     if (quiet_) return;
     const std::string key = JobStateName(job.state()) + "/" + job.progress().stage();
-    const std::string text = "job " + job.id() + ": " + JobStateName(job.state()) +
-                             (job.progress().stage().empty() ? "" : " " + job.progress().stage()) +
-                             " " + FormatDouble(job.progress().fraction() * 100.0, 0) + "%" +
-                             (job.progress().message().empty() ? "" : " " + job.progress().message());
+    const std::string text =
+        "job " + job.id() + ": " + JobStateName(job.state()) +
+        (job.progress().stage().empty() ? "" : " " + job.progress().stage()) + " " +
+        FormatDouble(job.progress().fraction() * 100.0, 0) + "%" +
+        (job.progress().message().empty() ? "" : " " + job.progress().message());
     if (interactive_) {
       std::cerr << "\r\033[K" << text << std::flush;
       in_line_ = true;

@@ -11,8 +11,7 @@ namespace orchard::cli {
 // returns it. Progress lines go to stderr unless `quiet`. A stream broken by
 // the transport is re-opened a few times with backoff (the job lives on in
 // the server); other errors throw CliError.
-orchard::v1::Job WatchJobToEnd(const ClientContext& context, const std::string& job_id,
-                               bool quiet);
+orchard::v1::Job WatchJobToEnd(const ClientContext& context, const std::string& job_id, bool quiet);
 
 // Exit status for a finished job, printing the one-line error for a job that
 // did not succeed: 0 when it succeeded, 1 otherwise.

@@ -26,8 +26,10 @@ struct JobsArgs {
 
 v1::JobState ParseState(const std::string& name) {
   static const std::map<std::string, v1::JobState> kStates = {
-      {"queued", v1::JOB_STATE_QUEUED},       {"running", v1::JOB_STATE_RUNNING},
-      {"succeeded", v1::JOB_STATE_SUCCEEDED}, {"failed", v1::JOB_STATE_FAILED},
+      {"queued", v1::JOB_STATE_QUEUED},
+      {"running", v1::JOB_STATE_RUNNING},
+      {"succeeded", v1::JOB_STATE_SUCCEEDED},
+      {"failed", v1::JOB_STATE_FAILED},
       {"cancelled", v1::JOB_STATE_CANCELLED}};
   const auto it = kStates.find(name);
   return it == kStates.end() ? v1::JOB_STATE_UNSPECIFIED : it->second;
@@ -139,7 +141,8 @@ void AddJobsCommand(CLI::App& app, const GlobalOptions& global, CommandAction& a
   show->add_option("id", args->id, "job id")->required();
   Bind(show, global, action, args, RunShow);
 
-  CLI::App* watch = jobs->add_subcommand("watch", "follow a job to its end (exit 1 unless it succeeds)");
+  CLI::App* watch =
+      jobs->add_subcommand("watch", "follow a job to its end (exit 1 unless it succeeds)");
   watch->add_option("id", args->id, "job id")->required();
   Bind(watch, global, action, args, RunWatch);
 

@@ -1,8 +1,7 @@
 // orchard: the command-line client of orchardd (see INTERFACES.md).
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "client/cli/cli_error.h"
 #include "client/cli/client_context.h"

@@ -21,8 +21,7 @@ int RunList(const GlobalOptions& global) {
   Table table({"NAME", "SESSIONS", "TREES", "CREATED"});
   do {
     v1::ListOrchardsResponse response;
-    context.Check(stub->ListOrchards(context.Unary().get(), request, &response),
-                  "list orchards");
+    context.Check(stub->ListOrchards(context.Unary().get(), request, &response), "list orchards");
     for (const v1::Orchard& o : response.orchards()) {
       orchards.push_back({{"name", o.name()},
                           {"session_count", o.session_count()},
@@ -47,9 +46,7 @@ void AddOrchardsCommand(CLI::App& app, const GlobalOptions& global, CommandActio
   CLI::App* orchards = app.add_subcommand("orchards", "orchards on the server");
   orchards->require_subcommand(1);
   CLI::App* list = orchards->add_subcommand("list", "orchards with session and tree counts");
-  list->callback([&action, &global] {
-    action = [&global] { return RunList(global); };
-  });
+  list->callback([&action, &global] { action = [&global] { return RunList(global); }; });
 }
 
 }  // namespace orchard::cli

@@ -1,10 +1,10 @@
 #include "client/cli/output.h"
 
+#include <google/protobuf/util/json_util.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
-
-#include <google/protobuf/util/json_util.h>
 
 namespace orchard::cli {
 

@@ -8,11 +8,16 @@ namespace v1 = ::orchard::v1;
 
 std::string SessionStateName(v1::SessionState state) {
   switch (state) {
-    case v1::SESSION_STATE_QUEUED: return "queued";
-    case v1::SESSION_STATE_PROCESSING: return "processing";
-    case v1::SESSION_STATE_DONE: return "done";
-    case v1::SESSION_STATE_FAILED: return "failed";
-    default: return "unspecified";
+    case v1::SESSION_STATE_QUEUED:
+      return "queued";
+    case v1::SESSION_STATE_PROCESSING:
+      return "processing";
+    case v1::SESSION_STATE_DONE:
+      return "done";
+    case v1::SESSION_STATE_FAILED:
+      return "failed";
+    default:
+      return "unspecified";
   }
 }
 

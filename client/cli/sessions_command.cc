@@ -27,8 +27,7 @@ int RunList(const GlobalOptions& global, const SessionsArgs& args) {
   Table table({"ID", "ORCHARD", "DATE", "ROW", "STATE", "FRUITS", "BAGS", "JOB"});
   do {
     v1::ListSessionsResponse response;
-    context.Check(stub->ListSessions(context.Unary().get(), request, &response),
-                  "list sessions");
+    context.Check(stub->ListSessions(context.Unary().get(), request, &response), "list sessions");
     for (const v1::Session& s : response.sessions()) {
       sessions.push_back(SessionToJson(s));
       table.AddRow({s.id(), s.orchard(), s.date(), s.row(), SessionStateName(s.state()),
@@ -52,9 +51,8 @@ void AddSessionsCommand(CLI::App& app, const GlobalOptions& global, CommandActio
   sessions->require_subcommand(1);
   CLI::App* list = sessions->add_subcommand("list", "sessions with date, state, fruit count");
   list->add_option("--orchard", args->orchard, "orchard name (default: every visible orchard)");
-  list->callback([&action, &global, args] {
-    action = [&global, args] { return RunList(global, *args); };
-  });
+  list->callback(
+      [&action, &global, args] { action = [&global, args] { return RunList(global, *args); }; });
 }
 
 }  // namespace orchard::cli

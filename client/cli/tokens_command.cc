@@ -29,10 +29,14 @@ v1::Role ParseRole(const std::string& role) {
 
 std::string RoleName(v1::Role role) {
   switch (role) {
-    case v1::ROLE_VIEWER: return "viewer";
-    case v1::ROLE_UPLOADER: return "uploader";
-    case v1::ROLE_ADMIN: return "admin";
-    default: return "unspecified";
+    case v1::ROLE_VIEWER:
+      return "viewer";
+    case v1::ROLE_UPLOADER:
+      return "uploader";
+    case v1::ROLE_ADMIN:
+      return "admin";
+    default:
+      return "unspecified";
   }
 }
 
@@ -59,7 +63,8 @@ int RunCreate(const GlobalOptions& global, const TokensArgs& args) {
     PrintJson(j, std::cout);
   } else {
     std::cout << "token " << response.token().id() << " (" << RoleName(response.token().role())
-              << (response.token().orchard().empty() ? "" : ", orchard " + response.token().orchard())
+              << (response.token().orchard().empty() ? ""
+                                                     : ", orchard " + response.token().orchard())
               << ")\n"
               << response.secret() << "\n";
     std::cerr << "store the secret now: it cannot be read again\n";

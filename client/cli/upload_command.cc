@@ -109,9 +109,8 @@ void AddUploadCommand(CLI::App& app, const GlobalOptions& global, CommandAction&
   cmd->add_option("--date", args->date, "session date YYYY-MM-DD")->required();
   cmd->add_option("--row", args->row, "orchard row or block of the session");
   cmd->add_flag("--wait", args->wait, "follow the session's job to its end");
-  cmd->callback([&action, &global, args] {
-    action = [&global, args] { return RunUpload(global, *args); };
-  });
+  cmd->callback(
+      [&action, &global, args] { action = [&global, args] { return RunUpload(global, *args); }; });
 }
 
 }  // namespace orchard::cli

@@ -16,7 +16,7 @@ target_link_libraries(orchard_api_core PUBLIC orchard_proto orchard_store orchar
   orchard_base OpenSSL::Crypto spdlog::spdlog)
 orchard_warnings(orchard_api_core)
 
-include(rest.cmake OPTIONAL)
+include(rest.cmake)
 
 add_library(orchard_grpc STATIC grpc_services.cc)
 target_link_libraries(orchard_grpc PUBLIC orchard_api_core orchard_rest gRPC::grpc++

@@ -2,6 +2,7 @@
 #include "server/api/grpc_services.h"
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "absl/strings/match.h"

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
+#include <grpcpp/impl/codegen/service_type.h>
 
 #include "server/api/metrics.h"
 #include "server/api/service_core.h"

@@ -35,10 +35,7 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                        .Name("orchard_upload_bytes_total")
                        .Help("Upload content bytes accepted, by front end")
                        .Register(*registry_);
-  jobs_ = &prometheus::BuildGauge()
-               .Name("orchard_jobs")
-               .Help("Jobs by state")
-               .Register(*registry_);
+  jobs_ = &prometheus::BuildGauge().Name("orchard_jobs").Help("Jobs by state").Register(*registry_);
 }
 
 Metrics::~Metrics() = default;
@@ -50,8 +47,9 @@ void Metrics::ObserveRequest(std::string_view frontend, std::string_view method,
              {"method", std::string(method)},
              {"code", std::to_string(code)}})
       .Increment();
-  latency_->Add({{"frontend", std::string(frontend)}, {"method", std::string(method)}},
-                LatencyBuckets())
+  latency_
+      ->Add({{"frontend", std::string(frontend)}, {"method", std::string(method)}},
+            LatencyBuckets())
       .Observe(seconds < 0 ? 0 : seconds);
 }
 

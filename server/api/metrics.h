@@ -35,8 +35,7 @@ class Metrics {
   // ("GET /v1/orchards/{name}") or the gRPC method ("/orchard.v1.JobService/GetJob"),
   // never a raw path (bounded label values); `code`: the HTTP status (REST) or
   // the google.rpc code (gRPC).
-  void ObserveRequest(std::string_view frontend, std::string_view method, int code,
-                      double seconds);
+  void ObserveRequest(std::string_view frontend, std::string_view method, int code, double seconds);
 
   // Bytes of upload content accepted by a front end.
   void AddUploadBytes(std::string_view frontend, double bytes);

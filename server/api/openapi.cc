@@ -211,7 +211,9 @@ json Operation(const Route& route, SchemaBuilder& schemas) {
     for (int i = 0; i < route.request->field_count(); ++i) {
       const pb::FieldDescriptor& field = *route.request->field(i);
       if (path_fields.count(field.name()) > 0 || !QueryCapable(field)) continue;
-      parameters.push_back({{"name", field.name()}, {"in", "query"}, {"required", false},
+      parameters.push_back({{"name", field.name()},
+                            {"in", "query"},
+                            {"required", false},
                             {"schema", schemas.Field(field)}});
     }
   }
@@ -240,10 +242,10 @@ json Operation(const Route& route, SchemaBuilder& schemas) {
   json success = {{"description", StatusDescription(route.success_status)}};
   if (route.response != nullptr) {
     if (route.streaming) {
-      success["description"] =
-          absl::StrCat("A stream of ", route.response->full_name(),
-                       ", one JSON document a line (newline-delimited JSON)");
-      success["content"] = {{"application/x-ndjson", {{"schema", schemas.Message(*route.response)}}}};
+      success["description"] = absl::StrCat("A stream of ", route.response->full_name(),
+                                            ", one JSON document a line (newline-delimited JSON)");
+      success["content"] = {
+          {"application/x-ndjson", {{"schema", schemas.Message(*route.response)}}}};
     } else {
       success["content"] = {{"application/json", {{"schema", schemas.Message(*route.response)}}}};
     }
@@ -255,8 +257,7 @@ json Operation(const Route& route, SchemaBuilder& schemas) {
     }
     success["headers"] = std::move(headers);
   }
-  op["responses"] = {{std::to_string(route.success_status), success},
-                     {"default", ErrorResponse()}};
+  op["responses"] = {{std::to_string(route.success_status), success}, {"default", ErrorResponse()}};
   return op;
 }
 
@@ -284,21 +285,20 @@ json OpenApiDocument(const std::vector<Route>& routes) {
   const json status = {{"type", "object"}, {"properties", {{"status", {{"type", "string"}}}}}};
   paths["/healthz"]["get"] =
       PlainOperation("Healthz", "200 while the process runs.", "application/json", status, false);
-  paths["/readyz"]["get"] = PlainOperation(
-      "Readyz", "200 once the database is migrated and workers run, 503 before.",
-      "application/json", status, false);
+  paths["/readyz"]["get"] =
+      PlainOperation("Readyz", "200 once the database is migrated and workers run, 503 before.",
+                     "application/json", status, false);
   paths["/metrics"]["get"] = PlainOperation("Metrics", "Prometheus metrics (text format 0.0.4).",
                                             "text/plain", {{"type", "string"}}, true);
-  paths["/v1/openapi.json"]["get"] = PlainOperation(
-      "OpenApi", "This document.", "application/json", {{"type", "object"}}, true);
+  paths["/v1/openapi.json"]["get"] =
+      PlainOperation("OpenApi", "This document.", "application/json", {{"type", "object"}}, true);
 
-  json components = {
-      {"securitySchemes",
-       {{"bearerAuth",
-         {{"type", "http"},
-          {"scheme", "bearer"},
-          {"description", "An API token: Authorization: Bearer TOKEN"}}}}},
-      {"schemas", schemas.schemas()}};
+  json components = {{"securitySchemes",
+                      {{"bearerAuth",
+                        {{"type", "http"},
+                         {"scheme", "bearer"},
+                         {"description", "An API token: Authorization: Bearer TOKEN"}}}}},
+                     {"schemas", schemas.schemas()}};
   components["schemas"]["Error"] = {
       {"type", "object"},
       {"properties",

@@ -27,8 +27,8 @@ constexpr auto kWatchHeartbeat = std::chrono::seconds(15);
 template <typename Req>
 absl::StatusOr<const Req*> Typed(const RestCall& call) {
   if (call.request == nullptr || call.request->GetDescriptor() != Req::descriptor()) {
-    return absl::InternalError(absl::StrCat("route ", call.route->Label(), " expects ",
-                                            Req::descriptor()->full_name()));
+    return absl::InternalError(
+        absl::StrCat("route ", call.route->Label(), " expects ", Req::descriptor()->full_name()));
   }
   return static_cast<const Req*>(call.request);
 }
@@ -40,8 +40,8 @@ absl::StatusOr<RestReply> Unary(const RestCall& call,
   absl::StatusOr<const Req*> request = Typed<Req>(call);
   if (!request.ok()) return request.status();
   if (call.route->response != Resp::descriptor()) {
-    return absl::InternalError(absl::StrCat("route ", call.route->Label(), " answers ",
-                                            Resp::descriptor()->full_name()));
+    return absl::InternalError(
+        absl::StrCat("route ", call.route->Label(), " answers ", Resp::descriptor()->full_name()));
   }
   absl::StatusOr<Resp> response = (call.core->*method)(*call.principal, **request);
   if (!response.ok()) return response.status();
@@ -85,13 +85,20 @@ std::string MediaType(std::string content_type) {
   return absl::AsciiStrToLower(absl::StripAsciiWhitespace(content_type));
 }
 
-// PATCH: the body, split into WriteChunk calls of at most chunk_bytes, at the
-// offset the client names (which must be the committed size).
-absl::StatusOr<RestReply> WriteUpload(const RestCall& call) {
+// Where an upload PATCH writes: checked before its body is read.
+struct UploadPosition {
+  std::string resource;
+  int64_t size = 0;
+  int64_t committed = 0;
+  bool complete = false;
+};
+
+// The PATCH's content type, its Upload-Offset against the committed size, and
+// its Content-Length against the bytes left.
+absl::StatusOr<UploadPosition> CheckUploadWrite(const RestCall& call) {
   absl::StatusOr<const v1::QueryWriteStatusRequest*> request =
       Typed<v1::QueryWriteStatusRequest>(call);
   if (!request.ok()) return request.status();
-  const std::string& resource = (*request)->resource_name();
   const std::string& wanted = call.route->body_content_type;
   if (!wanted.empty() && MediaType(call.header("Content-Type")) != wanted) {
     return WithHttpStatus(absl::InvalidArgumentError(absl::StrCat(
@@ -103,23 +110,37 @@ absl::StatusOr<RestReply> WriteUpload(const RestCall& call) {
   absl::StatusOr<v1::QueryWriteStatusResponse> status =
       call.core->QueryWriteStatus(*call.principal, **request);
   if (!status.ok()) return status.status();
-  const int64_t size = status->upload().size_bytes();
-  const int64_t committed = status->committed_size();
-  if (*offset != committed) {
-    return absl::AbortedError(absl::StrCat("Upload-Offset ", *offset,
-                                           " does not match the committed size ", committed,
-                                           " of ", resource, " (HEAD it for the offset)"));
+  UploadPosition position;
+  position.resource = (*request)->resource_name();
+  position.size = status->upload().size_bytes();
+  position.committed = status->committed_size();
+  position.complete = status->complete();
+  if (*offset != position.committed) {
+    return absl::AbortedError(
+        absl::StrCat("Upload-Offset ", *offset, " does not match the committed size ",
+                     position.committed, " of ", position.resource, " (HEAD it for the offset)"));
   }
   const std::string length_header = call.header("Content-Length");
   if (!length_header.empty()) {
     absl::StatusOr<int64_t> length = ParseLengthHeader("Content-Length", length_header);
     if (!length.ok()) return length.status();
-    if (*length > size - committed) {
+    if (*length > position.size - position.committed) {
       return absl::InvalidArgumentError(
-          absl::StrCat("a body of ", *length, " bytes at offset ", committed,
-                       " runs past the upload's size of ", size, " bytes"));
+          absl::StrCat("a body of ", *length, " bytes at offset ", position.committed,
+                       " runs past the upload's size of ", position.size, " bytes"));
     }
   }
+  return position;
+}
+
+// PATCH: the body, split into WriteChunk calls of at most chunk_bytes, at the
+// offset the client names (which must be the committed size).
+absl::StatusOr<RestReply> WriteUpload(const RestCall& call) {
+  absl::StatusOr<UploadPosition> position = CheckUploadWrite(call);
+  if (!position.ok()) return position.status();
+  const std::string& resource = position->resource;
+  const int64_t size = position->size;
+  const int64_t committed = position->committed;
 
   const size_t chunk_bytes = static_cast<size_t>(std::max<int64_t>(call.chunk_bytes, 1));
   std::string buffer;
@@ -158,8 +179,8 @@ absl::StatusOr<RestReply> WriteUpload(const RestCall& call) {
     }
     return true;
   });
-  if (failure.ok() && (!buffer.empty() || (!wrote && write_offset == size &&
-                                           !status->complete() && read_whole))) {
+  if (failure.ok() &&
+      (!buffer.empty() || (!wrote && write_offset == size && !position->complete && read_whole))) {
     // The rest of the body, or the finishing (empty) chunk of an upload whose
     // bytes are all there; after a broken body, what arrived is still kept.
     flush();
@@ -168,8 +189,7 @@ absl::StatusOr<RestReply> WriteUpload(const RestCall& call) {
   if (!failure.ok()) return failure;
   if (!read_whole) {
     return absl::CancelledError(absl::StrCat("the request body ended early; ", accepted,
-                                             " bytes were kept, resume at offset ",
-                                             write_offset));
+                                             " bytes were kept, resume at offset ", write_offset));
   }
   RestReply reply;
   reply.http_status = call.route->success_status;
@@ -194,8 +214,7 @@ absl::StatusOr<RestReply> WatchJob(const RestCall& call) {
   RestReply reply;
   reply.http_status = call.route->success_status;
   reply.stream = [core = call.core, principal = *call.principal, id = (*request)->id(),
-                  stopping = call.stopping,
-                  job = first->job()](const LineWriter& write) mutable {
+                  stopping = call.stopping, job = first->job()](const LineWriter& write) mutable {
     auto emit = [&write](const v1::Job& j) {
       absl::StatusOr<std::string> text = MessageToJson(j);
       return text.ok() && write(*text);
@@ -217,8 +236,8 @@ absl::StatusOr<RestReply> WatchJob(const RestCall& call) {
         last_write = now;
       } else if (now < deadline) {
         // Never spin, whatever WaitJobChange does.
-        std::this_thread::sleep_for(std::min<Clock::duration>(
-            deadline - now, std::chrono::milliseconds(100)));
+        std::this_thread::sleep_for(
+            std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(100)));
       }
     }
   };
@@ -226,6 +245,14 @@ absl::StatusOr<RestReply> WatchJob(const RestCall& call) {
 }
 
 }  // namespace
+
+absl::Status PrecheckRoute(const RestCall& call) {
+  if (call.core == nullptr || call.principal == nullptr || call.route == nullptr) {
+    return absl::InternalError("incomplete REST call");
+  }
+  if (call.route->id == RouteId::kWriteUpload) return CheckUploadWrite(call).status();
+  return absl::OkStatus();
+}
 
 absl::StatusOr<RestReply> HandleRoute(const RestCall& call) {
   if (call.core == nullptr || call.principal == nullptr || call.route == nullptr) {

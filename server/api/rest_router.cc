@@ -59,11 +59,11 @@ std::vector<Route> BuildV1Routes() {
       "Gets one orchard.");
 
   {
-    Route& route = add(RouteId::kCreateUpload, "CreateUpload", "POST", "/v1/uploads",
-                       v1::CreateUploadRequest::descriptor(),
-                       v1::CreateUploadResponse::descriptor(), json,
-                       "Announces a bag upload (size, SHA-256); resumes an unfinished upload "
-                       "of the same content. Continue with PATCH at Location.");
+    Route& route =
+        add(RouteId::kCreateUpload, "CreateUpload", "POST", "/v1/uploads",
+            v1::CreateUploadRequest::descriptor(), v1::CreateUploadResponse::descriptor(), json,
+            "Announces a bag upload (size, SHA-256); resumes an unfinished upload "
+            "of the same content. Continue with PATCH at Location.");
     route.success_status = 201;
     route.response_headers = {"Location", "Upload-Offset", "Upload-Length"};
   }
@@ -75,10 +75,10 @@ std::vector<Route> BuildV1Routes() {
     route.response_headers = {"Upload-Offset", "Upload-Length"};
   }
   {
-    Route& route = add(RouteId::kGetUpload, "GetUpload", "GET", "/v1/uploads/{id}",
-                       v1::QueryWriteStatusRequest::descriptor(),
-                       v1::QueryWriteStatusResponse::descriptor(), none,
-                       "An upload's state and committed size.");
+    Route& route =
+        add(RouteId::kGetUpload, "GetUpload", "GET", "/v1/uploads/{id}",
+            v1::QueryWriteStatusRequest::descriptor(), v1::QueryWriteStatusResponse::descriptor(),
+            none, "An upload's state and committed size.");
     route.bindings = upload_id;
     route.response_headers = {"Upload-Offset", "Upload-Length"};
   }
@@ -202,10 +202,9 @@ std::string ValueDescription(const pb::FieldDescriptor& field) {
 
 absl::Status BadValue(const pb::FieldDescriptor& field, absl::string_view key,
                       absl::string_view value, absl::string_view why = "") {
-  return absl::InvalidArgumentError(absl::StrCat("parameter ", key, ": \"", value,
-                                                 "\" is not a valid ", ValueDescription(field),
-                                                 why.empty() ? "" : " (", why,
-                                                 why.empty() ? "" : ")"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("parameter ", key, ": \"", value, "\" is not a valid ", ValueDescription(field),
+                   why.empty() ? "" : " (", why, why.empty() ? "" : ")"));
 }
 
 // Scalar conversion by C++ type (shared by plain fields and wrapper messages).
@@ -395,7 +394,8 @@ absl::Status JsonToMessage(absl::string_view json, pb::Message* message) {
 
 absl::StatusOr<int64_t> ParseLengthHeader(absl::string_view name, absl::string_view value) {
   value = absl::StripAsciiWhitespace(value);
-  if (value.empty()) return absl::InvalidArgumentError(absl::StrCat("the ", name, " header is required"));
+  if (value.empty())
+    return absl::InvalidArgumentError(absl::StrCat("the ", name, " header is required"));
   int64_t n;
   if (value.find_first_not_of("0123456789") != absl::string_view::npos ||
       !absl::SimpleAtoi(value, &n)) {
@@ -443,8 +443,8 @@ absl::StatusOr<std::unique_ptr<pb::Message>> BuildRequest(const Route& route,
   for (const auto& [key, value] : query) {
     const pb::FieldDescriptor* field = FindQueryField(*route.request, key);
     if (field == nullptr) {
-      return absl::InvalidArgumentError(absl::StrCat("unknown query parameter \"", key, "\" for ",
-                                                     route.request->full_name()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown query parameter \"", key, "\" for ", route.request->full_name()));
     }
     absl::StatusOr<nlohmann::json> converted = QueryValueToJson(*field, key, value);
     if (!converted.ok()) return converted.status();
@@ -472,8 +472,7 @@ absl::StatusOr<std::unique_ptr<pb::Message>> BuildRequest(const Route& route,
     const pb::FieldDescriptor* field = route.request->FindFieldByName(field_name);
     if (field == nullptr || field->is_repeated()) {
       return absl::InternalError(absl::StrCat("route ", route.Label(), ": path parameter ", param,
-                                              " names no field of ",
-                                              route.request->full_name()));
+                                              " names no field of ", route.request->full_name()));
     }
     absl::StatusOr<nlohmann::json> converted =
         QueryValueToJson(*field, param, absl::StrCat(prefix, value));

@@ -151,14 +151,14 @@ RestServer::RestServer(ServiceCore* core, Metrics* metrics, RestOptions options)
     config_status_ = absl::FailedPreconditionError("TLS needs both a certificate and a key path");
   }
   if (has_cert && has_key) {
-    server_ = std::make_unique<httplib::SSLServer>(options_.tls_cert.c_str(),
-                                                   options_.tls_key.c_str());
+    server_ =
+        std::make_unique<httplib::SSLServer>(options_.tls_cert.c_str(), options_.tls_key.c_str());
     tls_ = true;
   } else {
     server_ = std::make_unique<httplib::Server>();
   }
-  openapi_json_ = OpenApiDocument(V1Routes()).dump(-1, ' ', false,
-                                                   nlohmann::json::error_handler_t::replace);
+  openapi_json_ =
+      OpenApiDocument(V1Routes()).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   Install();
 }
 
@@ -186,16 +186,21 @@ void RestServer::Install() {
       if ((!header.empty() && absl::SimpleAtoi(header, &length) &&
            length > options_.max_body_bytes) ||
           (chunked && bodyless)) {
-        WriteError(res, WithHttpStatus(absl::ResourceExhaustedError(absl::StrCat(
-                                           "request body over ", options_.max_body_bytes,
-                                           " bytes")),
-                                       413));
+        WriteError(res,
+                   WithHttpStatus(absl::ResourceExhaustedError(absl::StrCat(
+                                      "request body over ", options_.max_body_bytes, " bytes")),
+                                  413));
         res.set_header("Connection", "close");
         return httplib::Server::HandlerResponse::Handled;
       }
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
+
+  server_->set_expect_100_continue_handler(
+      [this](const httplib::Request& req, httplib::Response& res) {
+        return ExpectContinue(req, res);
+      });
 
   server_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
     const double seconds =
@@ -227,17 +232,17 @@ void RestServer::Install() {
         WriteError(res, absl::InternalError(absl::StrCat("internal error: ", what)));
       });
 
-  server_->set_error_handler(httplib::Server::HandlerWithResponse(
-      [](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    std::string message = absl::StrCat("HTTP error ", res.status);
-    if (res.status == 400) message = "bad request";
-    if (res.status == 404) message = absl::StrCat("no route for ", req.method, " ", req.path);
-    if (res.status == 413) message = "request body too large";
-    WriteError(res,
-               WithHttpStatus(absl::Status(CodeForHttpError(res.status), message), res.status));
-    return httplib::Server::HandlerResponse::Handled;
-  }));
+  server_->set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        std::string message = absl::StrCat("HTTP error ", res.status);
+        if (res.status == 400) message = "bad request";
+        if (res.status == 404) message = absl::StrCat("no route for ", req.method, " ", req.path);
+        if (res.status == 413) message = "request body too large";
+        WriteError(res,
+                   WithHttpStatus(absl::Status(CodeForHttpError(res.status), message), res.status));
+        return httplib::Server::HandlerResponse::Handled;
+      }));
 
   // Unauthenticated probes.
   server_->Get("/healthz", [](const httplib::Request& req, httplib::Response& res) {
@@ -271,16 +276,15 @@ void RestServer::Install() {
   });
 
   // The dashboard.
-  server_->Get("/", [this](const httplib::Request& req, httplib::Response& res) {
-    HandleIndex(req, res);
-  });
+  server_->Get(
+      "/", [this](const httplib::Request& req, httplib::Response& res) { HandleIndex(req, res); });
   server_->Get("/index.html", [this](const httplib::Request& req, httplib::Response& res) {
     HandleIndex(req, res);
   });
   if (!options_.web_root.empty() &&
-      !server_->set_mount_point("/web", options_.web_root,
-                                {{"Cache-Control", "no-cache"},
-                                 {"Content-Security-Policy", kDashboardCsp}})) {
+      !server_->set_mount_point(
+          "/web", options_.web_root,
+          {{"Cache-Control", "no-cache"}, {"Content-Security-Policy", kDashboardCsp}})) {
     spdlog::warn("dashboard files not found at {}", options_.web_root);
   }
 
@@ -303,6 +307,45 @@ void RestServer::Install() {
   server_->Put(v1, api);
   server_->Put(v1, api_reader);
   server_->Options(v1, api);
+}
+
+int RestServer::ExpectContinue(const httplib::Request& req, httplib::Response& res) {
+  scratch.start = Clock::now();
+  scratch.started = true;
+  scratch.label.clear();
+  const RouteLookup lookup = FindRoute(V1Routes(), req.method, req.path);
+  if (lookup.route == nullptr || lookup.route->body != BodyKind::kBytes) {
+    // Other bodies are small: refuse only what pre-routing would refuse.
+    int64_t length = 0;
+    if (req.method != "PATCH" &&
+        absl::SimpleAtoi(req.get_header_value("Content-Length"), &length) &&
+        length > options_.max_body_bytes) {
+      WriteError(res, WithHttpStatus(absl::ResourceExhaustedError(absl::StrCat(
+                                         "request body over ", options_.max_body_bytes, " bytes")),
+                                     413));
+      return res.status;
+    }
+    return 100;
+  }
+  scratch.label = absl::StrCat(req.method, " ", lookup.route->pattern);
+  const absl::Status status = [&]() -> absl::Status {
+    absl::StatusOr<Principal> principal = Authenticate(req);
+    if (!principal.ok()) return principal.status();
+    absl::StatusOr<std::unique_ptr<google::protobuf::Message>> request =
+        BuildRequest(*lookup.route, lookup.params, req.params, "");
+    if (!request.ok()) return request.status();
+    RestCall call;
+    call.core = core_;
+    call.principal = &*principal;
+    call.route = lookup.route;
+    call.request = request->get();
+    call.header = [&req](const std::string& name) { return req.get_header_value(name); };
+    return PrecheckRoute(call);
+  }();
+  if (status.ok()) return 100;
+  // Answered before the body: the client does not send it.
+  WriteError(res, status);
+  return res.status;
 }
 
 absl::StatusOr<Principal> RestServer::Authenticate(const httplib::Request& req) const {
@@ -336,10 +379,21 @@ void RestServer::HandleIndex(const httplib::Request& req, httplib::Response& res
 
 void RestServer::HandleApi(const httplib::Request& req, httplib::Response& res,
                            const httplib::ContentReader* reader) {
-  // A body left unread makes the connection unusable for a next request.
+  // A body left unread would be parsed as the next request: drain it (up to
+  // max_body_bytes) or close the connection after the response.
   bool body_consumed = reader == nullptr;
+  bool reader_used = false;
   const auto close_if_unread = [&] {
-    if (!body_consumed) res.set_header("Connection", "close");
+    if (body_consumed) return;
+    if (!reader_used) {
+      int64_t drained = 0;
+      const bool read = (*reader)([&](const char*, size_t n) {
+        drained += static_cast<int64_t>(n);
+        return drained <= options_.max_body_bytes;
+      });
+      if (read) return;
+    }
+    res.set_header("Connection", "close");
   };
   const auto fail = [&](const absl::Status& status) {
     WriteError(res, status);
@@ -353,6 +407,11 @@ void RestServer::HandleApi(const httplib::Request& req, httplib::Response& res,
       return fail(absl::NotFoundError(absl::StrCat("no route for ", req.method, " ", req.path)));
     }
     res.set_header("Allow", absl::StrJoin(lookup.allowed, ", "));
+    if (req.method == "OPTIONS") {
+      res.status = 204;
+      close_if_unread();
+      return;
+    }
     return fail(WithHttpStatus(
         absl::UnimplementedError(absl::StrCat(req.method, " is not allowed on ", req.path,
                                               "; allowed: ", absl::StrJoin(lookup.allowed, ", "))),
@@ -366,6 +425,7 @@ void RestServer::HandleApi(const httplib::Request& req, httplib::Response& res,
 
   std::string body;
   if (route.body == BodyKind::kJson) {
+    reader_used = reader != nullptr;
     absl::StatusOr<std::string> read = ReadJsonBody(req, reader, options_.max_body_bytes);
     body_consumed = read.ok();
     if (!read.ok()) return fail(read.status());
@@ -386,6 +446,7 @@ void RestServer::HandleApi(const httplib::Request& req, httplib::Response& res,
       body_consumed = true;
       return req.body.empty() || receive(req.body.data(), req.body.size());
     }
+    reader_used = true;
     bool stopped = false;
     const bool read = (*reader)([&](const char* data, size_t n) {
       if (receive(data, n)) return true;
@@ -409,9 +470,8 @@ absl::StatusOr<int> RestServer::Bind(const std::string& host, int port) {
   if (!config_status_.ok()) return config_status_;
   if (bound_) return absl::FailedPreconditionError("the REST server is bound already");
   if (!server_->is_valid()) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("cannot load the TLS certificate ", options_.tls_cert, " or key ",
-                     options_.tls_key));
+    return absl::FailedPreconditionError(absl::StrCat(
+        "cannot load the TLS certificate ", options_.tls_cert, " or key ", options_.tls_key));
   }
   if (port < 0 || port > 65535) {
     return absl::InvalidArgumentError(absl::StrCat("bad port ", port));

@@ -21,10 +21,3 @@ target_link_libraries(orchard_bag
          nlohmann_json::nlohmann_json
   PRIVATE Rosbag::storage)
 orchard_warnings(orchard_bag)
-
-# Debian's class_loader headers (pulled in by rosbag/bag.h) include rcpputils
-# and rcutils, which cmake/FindRosbagStorage.cmake does not list yet.
-set(ORCHARD_ROSBAG_EXTRA_INCLUDES /usr/include/rcpputils /usr/include/rcutils
-    CACHE INTERNAL "")
-target_include_directories(orchard_bag SYSTEM PRIVATE
-  ${ORCHARD_ROSBAG_EXTRA_INCLUDES})

@@ -149,11 +149,16 @@ class Assessor {
     std::abort();  // Run() fills one entry per spec.
   }
   bool Used(PipelineInput input) { return At(input).state == InputState::kUsed; }
+  // Another source serves `input`: a present topic becomes kUnused, and an
+  // absent one is noted as not needed.
   void MarkUnused(PipelineInput input, const std::string& why) {
     InputAssessment& assessment = At(input);
-    if (assessment.state != InputState::kUsed) return;
-    assessment.state = InputState::kUnused;
-    assessment.note = why;
+    if (assessment.state == InputState::kUsed) {
+      assessment.state = InputState::kUnused;
+      assessment.note = why;
+    } else if (assessment.state == InputState::kMissing) {
+      assessment.note = absl::StrCat("not needed: ", why);
+    }
   }
   void Warn(std::string warning) { out_.warnings.push_back(std::move(warning)); }
   void Fail(std::string error) { out_.errors.push_back(std::move(error)); }
@@ -221,8 +226,10 @@ class Assessor {
   }
 
   void AssessOptional() {
+    // Calibration and mask warnings matter only once there are images.
+    const bool images = Used(PipelineInput::kImage);
     const InputAssessment& info = At(PipelineInput::kCameraInfo);
-    if (info.state != InputState::kUsed && info.state != InputState::kDisabled &&
+    if (images && info.state != InputState::kUsed && info.state != InputState::kDisabled &&
         !profile_.camera_intrinsics_provided) {
       Warn(absl::StrCat("no camera intrinsics: ", info.note,
                         "; a calibration profile with the camera intrinsics "
@@ -239,7 +246,7 @@ class Assessor {
       }
     } else {
       out_.segmentation_source = "builtin";
-      if (masks.state != InputState::kDisabled) {
+      if (images && masks.state != InputState::kDisabled) {
         Warn(absl::StrCat("no fruit masks: ", masks.note, "; the built-in segmenter will be used"));
       }
     }
@@ -267,7 +274,7 @@ class Assessor {
     }
 
     const InputAssessment& tf = At(PipelineInput::kTfStatic);
-    if (tf.state != InputState::kUsed && tf.state != InputState::kDisabled &&
+    if (images && tf.state != InputState::kUsed && tf.state != InputState::kDisabled &&
         !profile_.extrinsic_provided) {
       Warn(absl::StrCat("no static transforms: ", tf.note,
                         "; the LiDAR-camera extrinsic must come from a "

@@ -6,6 +6,7 @@
 
 #include <exception>
 #include <new>
+#include <stdexcept>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -28,6 +29,11 @@ absl::Status CurrentExceptionToStatus(const std::string& path) {
     return absl::DataLossError(absl::StrCat(path, " is corrupt: ", e.what()));
   } catch (const rosbag::BagException& e) {
     return absl::InvalidArgumentError(absl::StrCat(path, " is not a ROS1 bag: ", e.what()));
+  } catch (const ros::Exception& e) {
+    return absl::DataLossError(absl::StrCat(path, " is corrupt: ", e.what()));
+  } catch (const std::runtime_error& e) {
+    // e.g. ros::Time's "Time is out of dual 32-bit range" for a damaged index entry.
+    return absl::DataLossError(absl::StrCat(path, " is corrupt or unreadable: ", e.what()));
   } catch (const std::bad_alloc&) {
     return absl::ResourceExhaustedError(
         absl::StrCat(path, ": out of memory while reading the bag"));

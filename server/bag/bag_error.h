@@ -20,6 +20,7 @@ namespace orchard::bag {
 //                                   (or InvalidArgument "not a ROS1 bag" when
 //                                   the version line is unreadable)
 //   other rosbag::BagException            -> InvalidArgument "not a ROS1 bag"
+//   other ros::Exception, std::runtime_error -> DataLoss "corrupt"
 //   std::bad_alloc                        -> ResourceExhausted
 //   anything else                         -> Internal / Unknown
 absl::Status CurrentExceptionToStatus(const std::string& path);

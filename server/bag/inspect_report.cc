@@ -76,12 +76,20 @@ class Table {
   std::vector<bool> right_;
 };
 
-std::string CompressionText(const BagSummary& summary) {
-  if (summary.compression.empty()) return "";
+std::string Plural(uint64_t n, const char* one, const char* many) {
+  return absl::StrCat(n, " ", n == 1 ? one : many);
+}
+
+// ", 1 chunk, uncompressed" or ", 12 chunks, lz4 12 chunks 9.1 MiB -> 3.0 MiB (33%)".
+std::string ChunksText(const BagSummary& summary) {
+  std::string text = absl::StrCat(", ", Plural(summary.chunk_count, "chunk", "chunks"));
+  if (summary.compression.size() == 1 && summary.compression[0].compression == "none") {
+    return absl::StrCat(text, ", uncompressed");
+  }
   std::vector<std::string> parts;
   for (const ChunkCompressionStats& stats : summary.compression) {
-    std::string part = absl::StrCat(stats.compression, " ", stats.chunks,
-                                    stats.chunks == 1 ? " chunk" : " chunks");
+    std::string part =
+        absl::StrCat(stats.compression, " ", Plural(stats.chunks, "chunk", "chunks"));
     if (stats.uncompressed_bytes > 0 && stats.compression != "none") {
       absl::StrAppend(&part,
                       absl::StrFormat(" %s -> %s (%.0f%%)", HumanBytes(stats.uncompressed_bytes),
@@ -91,7 +99,8 @@ std::string CompressionText(const BagSummary& summary) {
     }
     parts.push_back(std::move(part));
   }
-  return absl::StrCat(", compression: ", absl::StrJoin(parts, ", "));
+  if (!parts.empty()) absl::StrAppend(&text, ", ", absl::StrJoin(parts, ", "));
+  return text;
 }
 
 }  // namespace
@@ -99,8 +108,7 @@ std::string CompressionText(const BagSummary& summary) {
 std::string FormatInspectReport(const BagSummary& summary, const BagAssessment& assessment) {
   std::string out = absl::StrCat("bag: ", summary.path, "\n");
   absl::StrAppend(&out, "  ", HumanBytes(summary.size_bytes), ", format ", summary.version, ", ",
-                  summary.topics.size(), " topics, ", summary.chunk_count, " chunks",
-                  CompressionText(summary), "\n");
+                  Plural(summary.topics.size(), "topic", "topics"), ChunksText(summary), "\n");
   if (summary.message_count > 0) {
     absl::StrAppend(&out, "  ", summary.message_count, " messages from ",
                     UtcTime(summary.start_time_ns), " to ", UtcTime(summary.end_time_ns),

@@ -41,7 +41,9 @@ std::vector<TopicField> TopicFields() {
   return {
       {"points_topic", &SensorProfile::points_topic, {"lidar.points_topic"}},
       {"image_topic", &SensorProfile::image_topic, {"camera.topic", "camera.image_topic"}},
-      {"camera_info_topic", &SensorProfile::camera_info_topic, {"camera.camera_info_topic"}},
+      {"camera_info_topic",
+       &SensorProfile::camera_info_topic,
+       {"camera.info_topic", "camera.camera_info_topic"}},
       {"imu_topic", &SensorProfile::imu_topic, {"lidar.imu_topic"}},
       {"gps_topic", &SensorProfile::gps_topic, {"gps.topic"}},
       {"odometry_topic",

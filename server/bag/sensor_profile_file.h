@@ -2,13 +2,15 @@
 //
 // Sensor profile overrides from a calibration file (`--calibration FILE`):
 // JSON (.json, or text starting with '{') or the YAML subset of
-// simple_yaml.h. Only what the file names changes; the rest is `base`.
+// simple_yaml.h (rig.yaml, the simulator's calibration.yaml). Only what the file names changes; the
+// rest is `base`.
 //
 // Topic keys, for each profile field F ("points_topic") and its short name S
 // ("points"): F, topics.F, topics.S, sensor_profile.F, sensor_profile.S, and
-// the rig.yaml spellings lidar.points_topic, lidar.imu_topic,
-// lidar.lidar_packets_topic, lidar.metadata_topic, camera.topic,
-// camera.image_topic, camera.camera_info_topic, odometry.topic,
+// the rig.yaml / simulator calibration.yaml spellings lidar.points_topic,
+// lidar.imu_topic, lidar.lidar_packets_topic, lidar.metadata_topic,
+// camera.topic, camera.image_topic, camera.info_topic,
+// camera.camera_info_topic, odometry.topic,
 // odometry_outputs_used_by_dataset_tools.odometry_topic, gps.topic,
 // masks.topic. An empty value (or null, ~) disables an optional input.
 // Also: discover_topics_by_type (true/false); any key ending in
@@ -38,7 +40,8 @@ absl::StatusOr<SensorProfile> ApplySensorProfileOverrides(const FlatConfig& conf
                                                           const std::string& source,
                                                           const SensorProfile& base);
 
-// Flattens a JSON document to dotted keys (scalars as text, arrays as JSON).
+// Flattens a JSON document to dotted keys: scalars as text, null as "",
+// arrays as JSON text.
 absl::StatusOr<FlatConfig> ParseFlatJson(const std::string& text);
 
 }  // namespace orchard::bag

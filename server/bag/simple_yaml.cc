@@ -2,11 +2,13 @@
 
 #include "server/bag/simple_yaml.h"
 
+#include <set>
 #include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
@@ -101,6 +103,7 @@ absl::StatusOr<FlatConfig> ParseSimpleYaml(std::string_view std_text) {
     std::string path;
   };
   std::vector<Level> levels;
+  std::set<std::string> parents;     // keys that hold a mapping
   std::string* open_flow = nullptr;  // value of an unclosed [..] / {..}
   int flow_depth = 0;
   std::string* block_scalar = nullptr;  // value of a | or > scalar
@@ -133,7 +136,7 @@ absl::StatusOr<FlatConfig> ParseSimpleYaml(std::string_view std_text) {
           absl::StrCat("line ", line_number, ": tabs are not allowed"));
     }
     if (indent == 0 &&
-        (line.front() == '%' || line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0)) {
+        (line.front() == '%' || absl::StartsWith(line, "---") || absl::StartsWith(line, "..."))) {
       continue;  // directives and document markers
     }
     const absl::string_view content = line.substr(indent);
@@ -151,8 +154,10 @@ absl::StatusOr<FlatConfig> ParseSimpleYaml(std::string_view std_text) {
     while (!levels.empty() && levels.back().indent >= indent) {
       levels.pop_back();
     }
+    if (!levels.empty()) parents.insert(levels.back().path);
     std::string path = levels.empty() ? *name : absl::StrCat(levels.back().path, ".", *name);
     if (rest.empty()) {
+      config[path];  // a key with nothing (yet): null, or a mapping below
       levels.push_back({indent, std::move(path)});
       continue;
     }
@@ -176,6 +181,8 @@ absl::StatusOr<FlatConfig> ParseSimpleYaml(std::string_view std_text) {
   if (open_flow != nullptr) {
     return absl::InvalidArgumentError("unterminated [ or { at end of file");
   }
+  // A key that turned out to hold a mapping is not a value itself.
+  for (const std::string& parent : parents) config.erase(parent);
   return config;
 }
 

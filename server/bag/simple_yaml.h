@@ -1,9 +1,12 @@
 // Copyright 2024 Orchard4D authors.
 //
-// A reader for the small YAML subset of calibration files: block mappings
-// nested by indentation, plain and quoted scalars, comments. Sequences,
-// flow collections ([...], {...}) and block scalars (|, >) are kept as their
-// raw text under their key. Enough for rig.yaml; not a general YAML parser.
+// A reader for the small YAML subset of calibration files, flattened to
+// dotted keys: block mappings nested by indentation, plain and quoted
+// scalars, comments. Sequences, flow collections ([...], {...}, also over
+// several lines) and block scalars (|, >) are kept as their text under their
+// key. Enough for rig.yaml and the simulator's calibration.yaml.
+// (common/geometry/yaml_subset.h parses the same subset into a tree for the
+// core; this one stays here so server/bag builds on its own.)
 
 #ifndef ORCHARD_SERVER_BAG_SIMPLE_YAML_H_
 #define ORCHARD_SERVER_BAG_SIMPLE_YAML_H_

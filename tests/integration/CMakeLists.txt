@@ -16,11 +16,13 @@ add_executable(integration_test
   bad_input_test.cc
   cli_test.cc
   lifecycle_test.cc
+  python_client_test.cc
   upload_test.cc)
 target_include_directories(integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(integration_test PRIVATE
   ORCHARDD_PATH="$<TARGET_FILE:orchardd>"
-  ORCHARD_CLI_PATH="$<TARGET_FILE:orchard>")
+  ORCHARD_CLI_PATH="$<TARGET_FILE:orchard>"
+  PYTHON_CLIENT_PATH="${PROJECT_SOURCE_DIR}/client/python/orchard_client.py")
 target_link_libraries(integration_test PRIVATE
   orchard_proto grpc_health_proto orchard_sha256
   gRPC::grpc++ protobuf::libprotobuf SQLite::SQLite3 PkgConfig::HTTPLIB

@@ -61,9 +61,8 @@ grpc::Status ApiClient::CreateUpload(const std::string& orchard, const std::stri
   return s;
 }
 
-grpc::Status ApiClient::WriteRange(const v1::Upload& upload, const std::string& path,
-                                   int64_t from, int64_t to, bool finish,
-                                   v1::WriteResponse* response) {
+grpc::Status ApiClient::WriteRange(const v1::Upload& upload, const std::string& path, int64_t from,
+                                   int64_t to, bool finish, v1::WriteResponse* response) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(from);
   auto context = Context(std::chrono::seconds(120));
@@ -201,8 +200,7 @@ grpc::Status ApiClient::ListJobs(const std::string& orchard, const std::string& 
   return grpc::Status::OK;
 }
 
-absl::StatusOr<v1::Job> ApiClient::WaitForJob(const std::string& id,
-                                              std::chrono::seconds timeout,
+absl::StatusOr<v1::Job> ApiClient::WaitForJob(const std::string& id, std::chrono::seconds timeout,
                                               v1::JobState want) {
   const auto deadline = steady_clock::now() + timeout;
   v1::Job job;
@@ -222,8 +220,7 @@ absl::StatusOr<v1::Job> ApiClient::WaitForJob(const std::string& id,
       }
     }
     if (steady_clock::now() > deadline) {
-      return absl::DeadlineExceededError("job " + id + " still " +
-                                         v1::JobState_Name(job.state()));
+      return absl::DeadlineExceededError("job " + id + " still " + v1::JobState_Name(job.state()));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

@@ -1,10 +1,10 @@
 // API tokens: missing or wrong -> UNAUTHENTICATED/401, out of scope or role ->
 // PERMISSION_DENIED/403; health checks need none.
-#include <fstream>
-#include <iterator>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
 
 #include "client/cli/sha256_file.h"
 #include "tests/integration/server_test.h"

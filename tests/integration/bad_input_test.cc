@@ -1,10 +1,10 @@
 // Bags the job cannot process fail with a message that names the problem,
 // and the server stays healthy.
-#include <filesystem>
-#include <regex>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
 
 #include "client/cli/sha256_file.h"
 #include "tests/integration/server_test.h"
@@ -75,8 +75,7 @@ TEST_F(BadInputTest, EmptyFileIsRefusedOrFailsTheJob) {
   WriteGarbageFile(path, 0, 23);
   ASSERT_TRUE(api_->CreateOrchard("empty").ok());
   v1::Upload upload;
-  const grpc::Status created =
-      api_->CreateUpload("empty", path, cli::Sha256Hex(""), &upload);
+  const grpc::Status created = api_->CreateUpload("empty", path, cli::Sha256Hex(""), &upload);
   if (!created.ok()) {
     // Refusing an empty bag up front is as good as failing its job.
     EXPECT_EQ(created.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << StatusText(created);

@@ -27,14 +27,20 @@ std::string ReadAll(const std::string& path) {
 
 CliResult RunCli(const std::vector<std::string>& args,
                  const std::map<std::string, std::string>& env, std::chrono::seconds timeout) {
+  std::vector<std::string> argv = {OrchardCliPath()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return RunProgram(argv, env, timeout);
+}
+
+CliResult RunProgram(const std::vector<std::string>& program_argv,
+                     const std::map<std::string, std::string>& env, std::chrono::seconds timeout) {
   TempDir dir;
   const std::string home = dir.File("home");
   const std::string out_path = dir.File("stdout");
   const std::string err_path = dir.File("stderr");
   mkdir(home.c_str(), 0700);
 
-  std::vector<std::string> argv_strings = {OrchardCliPath()};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<std::string> argv_strings = program_argv;
   std::vector<char*> argv;
   for (auto& a : argv_strings) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -67,7 +73,7 @@ CliResult RunCli(const std::vector<std::string>& args,
     if (std::chrono::steady_clock::now() > deadline) {
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
-      result.err = "orchard timed out\n";
+      result.err = argv_strings[0] + " timed out\n";
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -80,9 +86,8 @@ CliResult RunCli(const std::vector<std::string>& args,
 
 CliResult RunCliAgainst(const ServerProcess& server, std::vector<std::string> args,
                         const std::string& token) {
-  args.insert(args.begin(),
-              {"--server", server.grpc_address(), "--token",
-               token.empty() ? server.admin_token() : token});
+  args.insert(args.begin(), {"--server", server.grpc_address(), "--token",
+                             token.empty() ? server.admin_token() : token});
   return RunCli(args);
 }
 

@@ -15,6 +15,12 @@ struct CliResult {
   std::string err;
 };
 
+// Runs the program `argv[0]` with its arguments, capturing stdout, stderr and
+// the exit code, under the same environment rules as RunCli.
+CliResult RunProgram(const std::vector<std::string>& argv,
+                     const std::map<std::string, std::string>& env = {},
+                     std::chrono::seconds timeout = std::chrono::seconds(180));
+
 // Runs build/bin/orchard with `args`, capturing stdout, stderr and the exit
 // code. The child gets an empty HOME (so no ~/.config/orchard/token of the
 // machine leaks in), no ORCHARD_TOKEN / ORCHARD_SERVER, then `env` on top.

@@ -1,26 +1,44 @@
 // The `orchard` CLI: exit codes, one-line errors, --json documents, token lookup.
-#include <fstream>
-#include <regex>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "client/cli/sha256_file.h"
 #include "tests/integration/cli_runner.h"
 #include "tests/integration/server_test.h"
 
 namespace orchard::integration {
 namespace {
 
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using nlohmann::json;
 
 // stderr is exactly one "orchard: error: ... (CODE)" line.
 void ExpectOneLineError(const CliResult& r, const std::string& code) {
   EXPECT_THAT(r.err, StartsWith("orchard: error: ")) << Describe(r);
   EXPECT_THAT(r.err, HasSubstr("(" + code + ")\n")) << Describe(r);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << Describe(r);
+}
+
+TEST(Sha256FileTest, MatchesKnownVectors) {
+  TempDir dir;
+  std::ofstream(dir.File("abc")) << "abc";
+  EXPECT_EQ(*cli::Sha256File(dir.File("abc")),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  std::ofstream(dir.File("empty")).close();
+  EXPECT_EQ(*cli::Sha256File(dir.File("empty")),
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  // Larger than one read block, not a multiple of it.
+  WriteGarbageFile(dir.File("noise"), (3 << 20) + 17, 7);
+  std::ifstream in(dir.File("noise"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(*cli::Sha256File(dir.File("noise")), cli::Sha256Hex(bytes));
+  EXPECT_FALSE(cli::Sha256File(dir.File("missing")).ok());
 }
 
 TEST(CliLocalTest, UsageErrorsExitTwo) {
@@ -37,8 +55,8 @@ TEST(CliLocalTest, UsageErrorsExitTwo) {
   EXPECT_EQ(bad_date.exit_code, 2);
   ExpectOneLineError(bad_date, "INVALID_ARGUMENT");
 
-  const CliResult no_file = RunCli({"upload", "/nonexistent.bag", "--orchard", "o", "--date",
-                                    "2024-06-12"});
+  const CliResult no_file =
+      RunCli({"upload", "/nonexistent.bag", "--orchard", "o", "--date", "2024-06-12"});
   EXPECT_EQ(no_file.exit_code, 2);
 
   const CliResult bad_role = RunCli({"tokens", "create", "--role", "root"});
@@ -51,8 +69,8 @@ TEST(CliLocalTest, UsageErrorsExitTwo) {
 
 TEST(CliLocalTest, UnreachableServerIsNamed) {
   const std::string address = "127.0.0.1:" + std::to_string(UnusedPort());
-  const CliResult r = RunCli({"--server", address, "--token", "t", "--timeout", "5", "jobs",
-                              "list"});
+  const CliResult r =
+      RunCli({"--server", address, "--token", "t", "--timeout", "5", "jobs", "list"});
   EXPECT_EQ(r.exit_code, 1);
   ExpectOneLineError(r, "UNAVAILABLE");
   EXPECT_THAT(r.err, HasSubstr(address));
@@ -124,9 +142,8 @@ TEST_F(CliTest, UploadWaitJsonAndQueries) {
 }
 
 TEST_F(CliTest, ExportJsonFollowsTheInterfaceSchema) {
-  const CliResult up = RunCliAgainst(*server_, {"--json", "upload", MakeBag("e.bag"),
-                                                "--orchard", "exp", "--date", "2024-06-12",
-                                                "--wait"});
+  const CliResult up = RunCliAgainst(*server_, {"--json", "upload", MakeBag("e.bag"), "--orchard",
+                                                "exp", "--date", "2024-06-12", "--wait"});
   ASSERT_EQ(up.exit_code, 0) << Describe(up);
   const json u = json::parse(up.out);
 
@@ -146,8 +163,8 @@ TEST_F(CliTest, ExportJsonFollowsTheInterfaceSchema) {
   EXPECT_EQ(s["state"], "done");
   ASSERT_TRUE(s["fruits"].is_array());
   for (const json& f : s["fruits"]) {
-    for (const char* key : {"id", "position", "diameter_m", "diameter_sigma_m", "tree",
-                            "observations", "identity"}) {
+    for (const char* key :
+         {"id", "position", "diameter_m", "diameter_sigma_m", "tree", "observations", "identity"}) {
       EXPECT_TRUE(f.contains(key)) << key;
     }
     EXPECT_EQ(f["position"].size(), 3u);
@@ -155,8 +172,8 @@ TEST_F(CliTest, ExportJsonFollowsTheInterfaceSchema) {
   ASSERT_TRUE(e["identities"].is_array());
 
   const std::string csv = ScratchFile("export.csv");
-  const CliResult c = RunCliAgainst(
-      *server_, {"export", "--orchard", "exp", "--format", "csv", "--out", csv});
+  const CliResult c =
+      RunCliAgainst(*server_, {"export", "--orchard", "exp", "--format", "csv", "--out", csv});
   ASSERT_EQ(c.exit_code, 0) << Describe(c);
   std::ifstream csv_in(csv);
   std::string header;
@@ -173,7 +190,8 @@ TEST_F(CliTest, FailedJobExitsNonZeroWithItsError) {
   const json j = json::parse(r.out);
   EXPECT_EQ(j["state"], "failed");
   EXPECT_FALSE(j["error"].get<std::string>().empty());
-  EXPECT_TRUE(std::regex_search(r.err, std::regex("orchard: error: job \\S+ failed: .+ \\([A-Z_]+\\)\n")))
+  EXPECT_TRUE(
+      std::regex_search(r.err, std::regex("orchard: error: job \\S+ failed: .+ \\([A-Z_]+\\)\n")))
       << r.err;
 
   const CliResult show = RunCliAgainst(*server_, {"jobs", "show", j["job"]});
@@ -215,8 +233,7 @@ TEST_F(CliTest, TokenLookupOrder) {
   TempDir home;
   std::filesystem::create_directories(home.File(".config/orchard"));
   std::ofstream(home.File(".config/orchard/token")) << admin << "\n";
-  EXPECT_EQ(RunCli({"--server", server, "orchards", "list"}, {{"HOME", home.path()}}).exit_code,
-            0);
+  EXPECT_EQ(RunCli({"--server", server, "orchards", "list"}, {{"HOME", home.path()}}).exit_code, 0);
   EXPECT_EQ(RunCli({"--server", server, "orchards", "list"},
                    {{"HOME", home.path()}, {"ORCHARD_TOKEN", "wrong"}})
                 .exit_code,
@@ -225,8 +242,8 @@ TEST_F(CliTest, TokenLookupOrder) {
 
 TEST_F(CliTest, TokensCreateListDelete) {
   const CliResult created = RunCliAgainst(
-      *server_, {"--json", "tokens", "create", "--role", "viewer", "--orchard", "north",
-                 "--name", "dash"});
+      *server_,
+      {"--json", "tokens", "create", "--role", "viewer", "--orchard", "north", "--name", "dash"});
   ASSERT_EQ(created.exit_code, 0) << Describe(created);
   const json t = json::parse(created.out);
   EXPECT_EQ(t["role"], "viewer");

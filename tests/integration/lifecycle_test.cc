@@ -1,8 +1,8 @@
 // Process lifecycle: kill -9 during a job, SIGTERM, restart on the same data.
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "client/cli/sha256_file.h"
@@ -16,9 +16,7 @@ namespace {
 // Jobs sleep in every stage, so one is reliably running when the test acts.
 class SlowJobTest : public ServerTest {
  protected:
-  std::vector<std::string> ServerArgs() const override {
-    return {"--job-stage-delay-ms", "1500"};
-  }
+  std::vector<std::string> ServerArgs() const override { return {"--job-stage-delay-ms", "1500"}; }
 
   // Uploads a bag as a session; returns its CreateSessionResponse.
   v1::CreateSessionResponse StartSession(const std::string& orchard, const std::string& bag) {
@@ -39,8 +37,7 @@ TEST_F(SlowJobTest, KilledDuringAJobCompletesAfterRestartWithoutDuplicates) {
   const v1::CreateSessionResponse created = StartSession("crash", bag);
   ASSERT_FALSE(created.job().empty());
 
-  auto running = api_->WaitForJob(created.job(), std::chrono::seconds(60),
-                                  v1::JOB_STATE_RUNNING);
+  auto running = api_->WaitForJob(created.job(), std::chrono::seconds(60), v1::JOB_STATE_RUNNING);
   ASSERT_TRUE(running.ok()) << running.status();
   server_->Kill();  // SIGKILL: no chance to checkpoint.
 
@@ -76,8 +73,7 @@ TEST_F(SlowJobTest, KilledDuringAJobCompletesAfterRestartWithoutDuplicates) {
 TEST_F(SlowJobTest, CancelStopsARunningJob) {
   const v1::CreateSessionResponse created = StartSession("cancel", MakeBag("cancel.bag"));
   ASSERT_FALSE(created.job().empty());
-  auto running = api_->WaitForJob(created.job(), std::chrono::seconds(60),
-                                  v1::JOB_STATE_RUNNING);
+  auto running = api_->WaitForJob(created.job(), std::chrono::seconds(60), v1::JOB_STATE_RUNNING);
   ASSERT_TRUE(running.ok()) << running.status();
 
   const CliResult cancel = RunCliAgainst(*server_, {"--json", "jobs", "cancel", created.job()});
@@ -94,8 +90,7 @@ class RestartTest : public ServerTest {};
 TEST_F(RestartTest, SigtermExitsZeroAndARestartServesTheSameData) {
   const std::string bag = MakeBag("keep.bag");
   const CliResult upload = RunCliAgainst(
-      *server_,
-      {"--json", "upload", bag, "--orchard", "keep", "--date", "2024-06-12", "--wait"});
+      *server_, {"--json", "upload", bag, "--orchard", "keep", "--date", "2024-06-12", "--wait"});
   ASSERT_EQ(upload.exit_code, 0) << Describe(upload);
   const auto uploaded = nlohmann::json::parse(upload.out);
   ASSERT_EQ(uploaded["state"], "succeeded");
@@ -130,9 +125,9 @@ TEST_F(RestartTest, SigtermExitsZeroAndARestartServesTheSameData) {
   // The restarted server still takes new work.
   TestBagOptions other;
   other.seed = 5;
-  const CliResult more = RunCliAgainst(
-      *server_, {"--json", "upload", MakeBag("more.bag", other), "--orchard", "keep", "--date",
-                 "2024-06-19", "--wait"});
+  const CliResult more =
+      RunCliAgainst(*server_, {"--json", "upload", MakeBag("more.bag", other), "--orchard", "keep",
+                               "--date", "2024-06-19", "--wait"});
   EXPECT_EQ(more.exit_code, 0) << Describe(more);
 }
 

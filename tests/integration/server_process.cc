@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <httplib.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -17,8 +18,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-
-#include <httplib.h>
 
 namespace orchard::integration {
 namespace {
@@ -49,8 +48,8 @@ int DecodeWaitStatus(int status) {
 
 TempDir::TempDir() {
   const char* base = std::getenv("TMPDIR");
-  std::string pattern = std::string(base != nullptr && *base != '\0' ? base : "/tmp") +
-                        "/orchard-it-XXXXXX";
+  std::string pattern =
+      std::string(base != nullptr && *base != '\0' ? base : "/tmp") + "/orchard-it-XXXXXX";
   if (mkdtemp(pattern.data()) == nullptr) {
     throw std::runtime_error("mkdtemp failed: " + std::string(std::strerror(errno)));
   }
@@ -97,9 +96,8 @@ absl::Status ServerProcess::Start() {
   grpc_address_.clear();
   http_address_.clear();
   log_path_ = root_.File("orchardd." + std::to_string(++runs_) + ".log");
-  std::vector<std::string> args = {OrchardServerPath(), "--data-dir",  data_dir_,
-                                   "--grpc-addr",       "127.0.0.1:0", "--http-addr",
-                                   "127.0.0.1:0"};
+  std::vector<std::string> args = {OrchardServerPath(), "--data-dir",  data_dir_,    "--grpc-addr",
+                                   "127.0.0.1:0",       "--http-addr", "127.0.0.1:0"};
   args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

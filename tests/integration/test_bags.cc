@@ -1,16 +1,16 @@
 #include "tests/integration/test_bags.h"
 
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
-#include <vector>
-
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/PointField.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
 
 namespace orchard::integration {
 namespace {
@@ -118,16 +118,14 @@ int64_t WriteTestBag(const std::string& path, const TestBagOptions& o) {
     };
     // rosbag wants non-decreasing times per chunk only loosely; writing each
     // topic in time order is enough for a readable, indexed bag.
-    each(o.odometry_hz, [&](const ros::Time& s, double t) {
-      bag.write("/Odometry", s, MakeOdometry(s, t));
-    });
+    each(o.odometry_hz,
+         [&](const ros::Time& s, double t) { bag.write("/Odometry", s, MakeOdometry(s, t)); });
     each(o.camera_hz, [&](const ros::Time& s, double) {
       bag.write("/spinnaker/camera_info", s, MakeCameraInfo(o, s));
       bag.write("/spinnaker/image_raw", s, MakeImage(o, s, rng));
     });
-    each(o.lidar_hz, [&](const ros::Time& s, double) {
-      bag.write("/ouster/points", s, MakeScan(o, s, rng));
-    });
+    each(o.lidar_hz,
+         [&](const ros::Time& s, double) { bag.write("/ouster/points", s, MakeScan(o, s, rng)); });
     bag.close();
   }
   return static_cast<int64_t>(std::filesystem::file_size(path));
@@ -155,8 +153,7 @@ void WriteGarbageFile(const std::string& path, int64_t size, uint32_t seed) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-void WriteTruncatedCopy(const std::string& source, const std::string& path,
-                        double keep_fraction) {
+void WriteTruncatedCopy(const std::string& source, const std::string& path, double keep_fraction) {
   const auto size = std::filesystem::file_size(source);
   const auto keep = static_cast<std::streamsize>(static_cast<double>(size) * keep_fraction);
   std::ifstream in(source, std::ios::binary);

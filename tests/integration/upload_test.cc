@@ -1,8 +1,8 @@
 // Resumable, checksummed, content-addressed upload against the real orchardd.
-#include <filesystem>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "client/cli/sha256_file.h"
@@ -33,8 +33,7 @@ TEST_F(UploadTest, TruncatedUploadResumesFromCommittedOffset) {
   EXPECT_FALSE(upload.complete());
 
   // Half the chunks, then the connection drops.
-  const grpc::Status dropped =
-      api_->WriteThenDrop(upload, bag, 0, half, std::chrono::seconds(15));
+  const grpc::Status dropped = api_->WriteThenDrop(upload, bag, 0, half, std::chrono::seconds(15));
   EXPECT_FALSE(dropped.ok());
 
   v1::QueryWriteStatusResponse status;
@@ -44,8 +43,8 @@ TEST_F(UploadTest, TruncatedUploadResumesFromCommittedOffset) {
 
   // A partial upload never becomes a session.
   v1::CreateSessionResponse refused;
-  const grpc::Status partial = api_->CreateSession("resume", "2024-06-12", {upload.name()},
-                                                   &refused);
+  const grpc::Status partial =
+      api_->CreateSession("resume", "2024-06-12", {upload.name()}, &refused);
   EXPECT_FALSE(partial.ok());
   std::vector<v1::Session> sessions;
   ASSERT_TRUE(api_->ListSessions("resume", &sessions).ok());
@@ -88,9 +87,8 @@ TEST_F(UploadTest, CliResumesAnUnfinishedUpload) {
   ASSERT_TRUE(api_->CreateUpload("cliresume", bag, sha, &upload).ok());
   api_->WriteThenDrop(upload, bag, 0, 2 * kChunkBytes, std::chrono::seconds(15));
 
-  const CliResult r = RunCliAgainst(
-      *server_, {"--json", "upload", bag, "--orchard", "cliresume", "--date", "2024-06-13",
-                 "--wait"});
+  const CliResult r = RunCliAgainst(*server_, {"--json", "upload", bag, "--orchard", "cliresume",
+                                               "--date", "2024-06-13", "--wait"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_THAT(r.err, HasSubstr("resuming cli.bag at offset " + std::to_string(2 * kChunkBytes)));
   const auto out = nlohmann::json::parse(r.out);
@@ -121,7 +119,9 @@ TEST_F(UploadTest, ChecksumMismatchIsRejected) {
       << finish.error_message();
 
   v1::QueryWriteStatusResponse status;
-  if (api_->QueryWriteStatus(upload.name(), &status).ok()) EXPECT_FALSE(status.complete());
+  if (api_->QueryWriteStatus(upload.name(), &status).ok()) {
+    EXPECT_FALSE(status.complete());
+  }
   v1::CreateSessionResponse created;
   EXPECT_FALSE(api_->CreateSession("mismatch", "2024-06-12", {upload.name()}, &created).ok());
   std::vector<v1::Session> sessions;

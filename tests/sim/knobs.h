@@ -19,8 +19,8 @@ struct SimKnobs {
   double canopy_radius_m = 0.55;
   double canopy_top_m = 3.2;
   double canopy_base_m = 0.5;
-  double leaves_per_tree = 2600;
-  double leaf_radius_m = 0.04;
+  double leaves_per_tree = 3400;
+  double leaf_radius_m = 0.042;
   double leaf_density_first = 0.65;
   double post_every_trees = 5;
   double wires = 1;

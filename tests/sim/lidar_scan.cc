@@ -44,7 +44,7 @@ LidarScan SimulateScan(const RayCaster& caster, const OusterBeams& beams,
       p.t = t_ns;
       p.ring = static_cast<uint16_t>(u);
       const uint64_t key = HashKey(noise_key, i);
-      p.ambient = static_cast<uint16_t>(60 + 240 * HashUniform(key + 3));
+      p.ambient = static_cast<uint16_t>(40 + 4 * (beams.rows - u) + (HashUniform(key + 3) < 0.1));
       const Eigen::Vector3d origin = world_from_lidar * beams.offset[i];
       const Eigen::Vector3d dir = world_from_lidar.linear() * beams.direction[i];
       const Hit hit = caster.Cast(origin, dir, 1e-6, knobs.lidar_max_range_m);
@@ -61,7 +61,7 @@ LidarScan SimulateScan(const RayCaster& caster, const OusterBeams& beams,
       const double reflectivity = Reflectivity(hit.material) * (0.85 + 0.3 * HashUniform(key + 2));
       p.reflectivity = static_cast<uint16_t>(std::min(255.0, reflectivity));
       const double signal = reflectivity * 400.0 * cos_incidence / std::max(0.25, range * range);
-      p.intensity = static_cast<float>(std::min(65535.0, signal + 5.0 * HashUniform(key + 4)));
+      p.intensity = static_cast<float>(std::floor(std::min(65535.0, signal + 3.0 * HashUniform(key + 4))));
     }
   });
   return scan;

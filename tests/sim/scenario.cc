@@ -49,10 +49,11 @@ absl::StatusOr<SimKnobs> ScenarioKnobs(const std::string& name) {
     knobs.trees_per_row = 3;
     knobs.sessions = 2;
     knobs.lidar_columns = 512;
-    knobs.camera_scale = 0.25;
+    knobs.camera_scale = 0.2;
     knobs.camera_rate_hz = 5;
-    knobs.row_end_margin_m = 1.0;
-    knobs.start_offset_m = 1.0;
+    knobs.walk_speed_mps = 1.0;
+    knobs.row_end_margin_m = 0.5;
+    knobs.start_offset_m = 0.5;
   } else if (name == "row") {
     knobs.rows = 1;
     knobs.trees_per_row = 10;

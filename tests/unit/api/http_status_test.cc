@@ -39,8 +39,10 @@ TEST(HttpStatusTest, MapsEveryCanonicalCodeLikeGoogleRpc) {
 TEST(HttpStatusTest, ErrorBodyHasCodeStatusAndMessage) {
   const nlohmann::json body =
       nlohmann::json::parse(ErrorBody(absl::NotFoundError("orchard \"x\" not found")));
-  EXPECT_EQ(body, nlohmann::json::parse(
-                      R"({"error":{"code":404,"status":"NOT_FOUND","message":"orchard \"x\" not found"}})"));
+  EXPECT_EQ(
+      body,
+      nlohmann::json::parse(
+          R"({"error":{"code":404,"status":"NOT_FOUND","message":"orchard \"x\" not found"}})"));
 }
 
 TEST(HttpStatusTest, ErrorBodySurvivesInvalidUtf8) {
@@ -50,8 +52,7 @@ TEST(HttpStatusTest, ErrorBodySurvivesInvalidUtf8) {
 }
 
 TEST(HttpStatusTest, OverrideForTransportErrors) {
-  const absl::Status status =
-      WithHttpStatus(absl::InvalidArgumentError("wrong content type"), 415);
+  const absl::Status status = WithHttpStatus(absl::InvalidArgumentError("wrong content type"), 415);
   EXPECT_EQ(HttpStatusOf(status), 415);
   EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
   const nlohmann::json body = nlohmann::json::parse(ErrorBody(status));

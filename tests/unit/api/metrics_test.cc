@@ -27,7 +27,8 @@ TEST(MetricsTest, CountsRequestsByFrontendMethodAndCode) {
       << text;
   EXPECT_TRUE(Contains(text, "# TYPE orchard_request_duration_seconds histogram")) << text;
   EXPECT_TRUE(Contains(
-      text, R"(orchard_request_duration_seconds_count{frontend="rest",method="GET /v1/orchards"} 2)"))
+      text,
+      R"(orchard_request_duration_seconds_count{frontend="rest",method="GET /v1/orchards"} 2)"))
       << text;
 }
 

@@ -106,8 +106,8 @@ TEST(OpenApiTest, SchemasAndSecurity) {
   for (const json& p : list_jobs["parameters"]) {
     if (p["in"] == "query") query.insert(p["name"].get<std::string>());
   }
-  EXPECT_EQ(query, (std::set<std::string>{"orchard", "session", "state", "page_size",
-                                          "page_token"}));
+  EXPECT_EQ(query,
+            (std::set<std::string>{"orchard", "session", "state", "page_size", "page_token"}));
 
   // The upload PATCH: raw body, Upload-Offset header, 204 with headers.
   const json& patch = doc["paths"]["/v1/uploads/{id}"]["patch"];

@@ -50,8 +50,7 @@ TEST(MatchPathTest, LiteralsAndParameters) {
 }
 
 TEST(MatchPathTest, CustomVerbSuffix) {
-  EXPECT_EQ(MatchPath("/v1/jobs/{id}:cancel", "/v1/jobs/j42:cancel"),
-            (PathParams{{"id", "j42"}}));
+  EXPECT_EQ(MatchPath("/v1/jobs/{id}:cancel", "/v1/jobs/j42:cancel"), (PathParams{{"id", "j42"}}));
   EXPECT_FALSE(MatchPath("/v1/jobs/{id}:cancel", "/v1/jobs/:cancel").has_value());
   EXPECT_FALSE(MatchPath("/v1/jobs/{id}:cancel", "/v1/jobs/j42:watch").has_value());
   // A plain parameter leaves custom verbs to their routes.
@@ -141,8 +140,7 @@ TEST(QueryValueToJsonTest, ConvertsByFieldType) {
             nlohmann::json("JOB_STATE_RUNNING"));
   EXPECT_EQ(*QueryValueToJson(Field(jobs, "state"), "state", "2"),
             nlohmann::json("JOB_STATE_RUNNING"));
-  EXPECT_EQ(*QueryValueToJson(Field(jobs, "orchard"), "orchard", "north"),
-            nlohmann::json("north"));
+  EXPECT_EQ(*QueryValueToJson(Field(jobs, "orchard"), "orchard", "north"), nlohmann::json("north"));
   const auto* upload = v1::CreateUploadRequest::descriptor();
   EXPECT_EQ(*QueryValueToJson(Field(upload, "size_bytes"), "size_bytes", "68719476736"),
             nlohmann::json("68719476736"));  // int64 as a JSON string
@@ -152,8 +150,7 @@ TEST(QueryValueToJsonTest, ConvertsByFieldType) {
   EXPECT_EQ(*QueryValueToJson(Field(orchard, "allow_existing"), "allow_existing", "0"),
             nlohmann::json(false));
   const auto* link = v1::IdentityLink::descriptor();
-  EXPECT_EQ(*QueryValueToJson(Field(link, "confidence"), "confidence", "0.5"),
-            nlohmann::json(0.5));
+  EXPECT_EQ(*QueryValueToJson(Field(link, "confidence"), "confidence", "0.5"), nlohmann::json(0.5));
   EXPECT_EQ(*QueryValueToJson(Field(link, "confidence"), "confidence", "inf"),
             nlohmann::json("Infinity"));
 }
@@ -309,10 +306,10 @@ TEST(JsonTest, PrintsProtoNamesAndDefaultsAndRoundTrips) {
   EXPECT_EQ(json["state"], "JOB_STATE_RUNNING");
   EXPECT_EQ(json["progress"]["stage"], "fuse");
   EXPECT_EQ(json["create_time"], "2024-06-12T00:00:00Z");
-  EXPECT_EQ(json["attempts"], 0);                    // primitive defaults are printed
+  EXPECT_EQ(json["attempts"], 0);  // primitive defaults are printed
   EXPECT_EQ(json["cancel_requested"], false);
   EXPECT_TRUE(json.contains("session"));
-  EXPECT_FALSE(json.contains("createTime"));         // proto names, not JSON names
+  EXPECT_FALSE(json.contains("createTime"));  // proto names, not JSON names
   EXPECT_EQ(json["result"]["fruits"], 12);
 
   v1::Job back;

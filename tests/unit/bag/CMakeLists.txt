@@ -1,6 +1,7 @@
 # Unit tests of server/bag (the ROS1 bag adapter and `orchard inspect`).
 add_executable(bag_test
   bag_assessment_test.cc
+  bag_error_test.cc
   bag_file_layout_test.cc
   bag_summary_test.cc
   inspect_report_test.cc
@@ -11,9 +12,7 @@ add_executable(bag_test
 )
 target_link_libraries(bag_test PRIVATE orchard_bag Rosbag::storage
   GTest::gmock GTest::gtest GTest::gtest_main)
-target_include_directories(bag_test SYSTEM PRIVATE
-  ${ORCHARD_ROSBAG_EXTRA_INCLUDES})
 target_compile_definitions(bag_test PRIVATE
   ORCHARD_SHARED_DIR="${ORCHARD_SHARED_DIR}")
 orchard_warnings(bag_test)
-gtest_discover_tests(bag_test DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(bag_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bag)

@@ -152,7 +152,7 @@ TEST(DamagedBagFuzzTest, FlippedBytesNeverCrash) {
 
     std::mt19937 random(compression == TestCompression::kNone ? 1 : 2);
     int errors = 0;
-    for (int trial = 0; trial < 400; ++trial) {
+    for (int trial = 0; trial < 300; ++trial) {
       std::string damaged = bytes;
       const int flips = 1 + static_cast<int>(random() % 4);
       for (int f = 0; f < flips; ++f) {

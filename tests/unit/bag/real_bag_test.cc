@@ -28,9 +28,9 @@ const std::string& RealBagPath() {
 class RealOusterBagTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(RealBagPath())) {
-      GTEST_SKIP() << RealBagPath() << " is not there (ORCHARD_SHARED_DIR)";
-    }
+    // The real data lives in ../shared beside the checkout (CI has it too).
+    ASSERT_TRUE(std::filesystem::exists(RealBagPath()))
+        << RealBagPath() << " is not there (ORCHARD_SHARED_DIR)";
   }
 };
 

@@ -61,7 +61,6 @@ TEST(SensorProfileTest, RejectsBadNamesDuplicatesAndMissingRequiredInputs) {
 TEST(SensorProfileFileTest, LoadsTheRigYaml) {
   const std::string path = std::string(ORCHARD_SHARED_DIR) + "/data/orchard-rig/rig.yaml";
   absl::StatusOr<SensorProfile> profile = LoadSensorProfile(path);
-  if (absl::IsNotFound(profile.status())) GTEST_SKIP() << path;
   ASSERT_TRUE(profile.ok()) << profile.status();
   EXPECT_EQ(profile->points_topic, "/ouster/points");
   EXPECT_EQ(profile->imu_topic, "/ouster/imu");
@@ -70,6 +69,21 @@ TEST(SensorProfileFileTest, LoadsTheRigYaml) {
   EXPECT_TRUE(profile->camera_intrinsics_provided);
   EXPECT_TRUE(profile->extrinsic_provided);
   EXPECT_THAT(profile->excluded_topics, Contains("/cloud_registered"));
+}
+
+TEST(SensorProfileFileTest, ReadsTheSimulatorCalibrationSpelling) {
+  const std::string path = TempPath("sim-calibration.yaml");
+  WriteFile(path,
+            "lidar:\n  points_topic: /ouster/points\n  imu_topic: /ouster/imu\n"
+            "camera:\n  topic: /spinnaker/image_raw\n  info_topic: /cam/info\n"
+            "  intrinsics: [1421.75, 1421.15, 1251.88, 1037.39]\n"
+            "extrinsic_body_to_camera:\n  translation: [0.1, 0, 0]\n"
+            "  quaternion_xyzw: [0, 0, 0, 1]\n");
+  absl::StatusOr<SensorProfile> profile = LoadSensorProfile(path);
+  ASSERT_TRUE(profile.ok()) << profile.status();
+  EXPECT_EQ(profile->camera_info_topic, "/cam/info");
+  EXPECT_TRUE(profile->camera_intrinsics_provided);
+  EXPECT_TRUE(profile->extrinsic_provided);
 }
 
 TEST(SensorProfileFileTest, YamlOverridesTopics) {

@@ -19,6 +19,7 @@ TEST(SimpleYamlTest, FlattensNestedMappings) {
       "  points_topic: /ouster/points   # after the driver\n"
       "  beams:\n"
       "    count: 128\n"
+      "lidar-x: 1\n"
       "camera:\n"
       "  topic: '/spinnaker/image_raw'\n"
       "  note: \"a # is not a comment here\"\n"
@@ -33,21 +34,25 @@ TEST(SimpleYamlTest, FlattensNestedMappings) {
       "text: |\n"
       "  line one\n"
       "  line two\n"
+      "empty:\n"
       "last: it's\r\n");
   ASSERT_TRUE(config.ok()) << config.status();
   const FlatConfig& c = *config;
   EXPECT_EQ(c.at("lidar.model"), "OS-0-128");
   EXPECT_EQ(c.at("lidar.points_topic"), "/ouster/points");
   EXPECT_EQ(c.at("lidar.beams.count"), "128");
+  EXPECT_EQ(c.count("lidar"), 0u);  // a mapping, not a value
+  EXPECT_EQ(c.count("lidar.beams"), 0u);
   EXPECT_EQ(c.at("camera.topic"), "/spinnaker/image_raw");
   EXPECT_EQ(c.at("camera.note"), "a # is not a comment here");
   EXPECT_EQ(c.at("camera.intrinsics_by_session.2024-06-12"),
             "[1408.32, 1407.65, 1249.03, 1032.24]");
   EXPECT_EQ(c.at("camera.distortion"), "[-0.0233, 0.0227]");
+  EXPECT_EQ(c.at("camera.list"), "");  // sequences of items are skipped
   EXPECT_EQ(c.at("top"), "{a: 1, b: 2}");
   EXPECT_EQ(c.at("text"), "line one\nline two");
+  EXPECT_EQ(c.at("empty"), "");
   EXPECT_EQ(c.at("last"), "it's");
-  EXPECT_EQ(c.count("camera.list"), 0u);
 }
 
 TEST(SimpleYamlTest, RejectsWhatItCannotRead) {

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -177,11 +178,32 @@ std::vector<TestStream> CompleteRigStreams() {
   };
 }
 
+// One directory per test process, removed when the process exits.
+class TempDirectory {
+ public:
+  TempDirectory() {
+    const std::string base = ::testing::TempDir();
+    path_ = base + (base.empty() || base.back() == '/' ? "" : "/") + "orchard_bag_test_" +
+            std::to_string(getpid());
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 std::string TempPath(const std::string& name) {
+  static TempDirectory* const directory = [] {
+    static TempDirectory instance;
+    return &instance;
+  }();
   static std::atomic<int> counter{0};
-  const std::string dir = ::testing::TempDir();
-  return dir + (dir.empty() || dir.back() == '/' ? "" : "/") + "orchard_bag_" +
-         std::to_string(getpid()) + "_" + std::to_string(counter++) + "_" + name;
+  return directory->path() + "/" + std::to_string(counter++) + "_" + name;
 }
 
 std::string ReadFile(const std::string& path) {

@@ -45,7 +45,8 @@ void WriteTestBag(const std::string& path, const std::vector<TestStream>& stream
 // IMU, GPS, masks and static transforms, 2 s at the rig's rates.
 std::vector<TestStream> CompleteRigStreams();
 
-// A fresh path under the test temp dir, e.g. ".../name-12.bag".
+// A fresh path in a per-process directory under the test temp dir (removed
+// at exit), e.g. ".../orchard_bag_test_123/12_name.bag".
 std::string TempPath(const std::string& name);
 
 std::string ReadFile(const std::string& path);
