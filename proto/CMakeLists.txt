@@ -22,13 +22,20 @@ protobuf_generate(TARGET orchard_proto LANGUAGE grpc
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
 # Clients and tests use the standard health service (not visible through reflection in 1.51).
-set(HEALTH_PROTO_DIR /usr/share/grpc-proto)
-add_library(grpc_health_proto STATIC ${HEALTH_PROTO_DIR}/grpc/health/v1/health.proto)
+# protobuf_generate places outputs relative to this source dir, so the system
+# proto is compiled with an explicit protoc command instead.
+set(_health_src /usr/share/grpc-proto)
+set(_health_out ${CMAKE_CURRENT_BINARY_DIR}/grpc/health/v1)
+set(_health_gen ${_health_out}/health.pb.cc ${_health_out}/health.pb.h
+    ${_health_out}/health.grpc.pb.cc ${_health_out}/health.grpc.pb.h)
+add_custom_command(
+  OUTPUT ${_health_gen}
+  COMMAND protobuf::protoc -I ${_health_src} --cpp_out ${CMAKE_CURRENT_BINARY_DIR}
+          --grpc_out ${CMAKE_CURRENT_BINARY_DIR}
+          --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+          ${_health_src}/grpc/health/v1/health.proto
+  DEPENDS ${_health_src}/grpc/health/v1/health.proto
+  COMMENT "Generating the gRPC health service stubs")
+add_library(grpc_health_proto STATIC ${_health_gen})
 target_link_libraries(grpc_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(grpc_health_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-protobuf_generate(TARGET grpc_health_proto LANGUAGE cpp
-  IMPORT_DIRS ${HEALTH_PROTO_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
-protobuf_generate(TARGET grpc_health_proto LANGUAGE grpc
-  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
-  PLUGIN "protoc-gen-grpc=\$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
-  IMPORT_DIRS ${HEALTH_PROTO_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})

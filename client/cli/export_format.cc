@@ -10,8 +10,8 @@ namespace {
 
 namespace v1 = ::orchard::v1;
 
-nlohmann::json FruitToJson(const v1::Fruit& fruit) {
-  nlohmann::json position = nlohmann::json::array();
+nlohmann::ordered_json FruitToJson(const v1::Fruit& fruit) {
+  nlohmann::ordered_json position = nlohmann::ordered_json::array();
   for (double v : fruit.position()) position.push_back(v);
   return {{"id", fruit.id()},
           {"position", position},
@@ -22,12 +22,12 @@ nlohmann::json FruitToJson(const v1::Fruit& fruit) {
           {"identity", fruit.identity()}};
 }
 
-nlohmann::json IdentityToJson(const v1::FruitIdentity& identity) {
-  nlohmann::json members = nlohmann::json::array();
+nlohmann::ordered_json IdentityToJson(const v1::FruitIdentity& identity) {
+  nlohmann::ordered_json members = nlohmann::ordered_json::array();
   for (const v1::IdentityMember& m : identity.members()) {
     members.push_back({{"session", m.session()}, {"fruit", m.fruit()}});
   }
-  nlohmann::json links = nlohmann::json::array();
+  nlohmann::ordered_json links = nlohmann::ordered_json::array();
   for (const v1::IdentityLink& l : identity.links()) {
     links.push_back({{"from", l.from()}, {"to", l.to()}, {"confidence", l.confidence()}});
   }
@@ -53,17 +53,17 @@ std::string Number(double value) {
 
 }  // namespace
 
-nlohmann::json ExportToJson(const v1::ExportResponse& response) {
-  nlohmann::json sessions = nlohmann::json::array();
+nlohmann::ordered_json ExportToJson(const v1::ExportResponse& response) {
+  nlohmann::ordered_json sessions = nlohmann::ordered_json::array();
   for (const v1::ExportSession& s : response.sessions()) {
-    nlohmann::json fruits = nlohmann::json::array();
+    nlohmann::ordered_json fruits = nlohmann::ordered_json::array();
     for (const v1::Fruit& f : s.fruits()) fruits.push_back(FruitToJson(f));
     sessions.push_back({{"id", s.session().id()},
                         {"date", s.session().date()},
                         {"state", SessionStateName(s.session().state())},
                         {"fruits", fruits}});
   }
-  nlohmann::json identities = nlohmann::json::array();
+  nlohmann::ordered_json identities = nlohmann::ordered_json::array();
   for (const v1::FruitIdentity& i : response.identities()) {
     identities.push_back(IdentityToJson(i));
   }

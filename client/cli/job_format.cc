@@ -103,7 +103,11 @@ std::string JobDetailText(const v1::Job& job) {
       << "started:    " << FormatTimestamp(job.start_time()) << "\n"
       << "ended:      " << FormatTimestamp(job.end_time()) << "\n";
   if (job.has_result() && job.result().fields_size() > 0) {
-    out << "result:     " << ProtoToJson(job.result()).dump() << "\n";
+    std::string result = ProtoToJson(job.result()).dump(2);
+    for (size_t at = result.find('\n'); at != std::string::npos; at = result.find('\n', at + 1)) {
+      result.insert(at + 1, "  ");
+    }
+    out << "result:\n  " << result << "\n";
   }
   return out.str();
 }

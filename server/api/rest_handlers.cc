@@ -246,14 +246,6 @@ absl::StatusOr<RestReply> WatchJob(const RestCall& call) {
 
 }  // namespace
 
-absl::Status PrecheckRoute(const RestCall& call) {
-  if (call.core == nullptr || call.principal == nullptr || call.route == nullptr) {
-    return absl::InternalError("incomplete REST call");
-  }
-  if (call.route->id == RouteId::kWriteUpload) return CheckUploadWrite(call).status();
-  return absl::OkStatus();
-}
-
 absl::StatusOr<RestReply> HandleRoute(const RestCall& call) {
   if (call.core == nullptr || call.principal == nullptr || call.route == nullptr) {
     return absl::InternalError("incomplete REST call");

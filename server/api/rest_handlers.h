@@ -61,12 +61,6 @@ struct RestReply {
   std::function<void(const LineWriter& write)> stream;
 };
 
-// The checks a request can pass or fail before its body is sent (to answer
-// "Expect: 100-continue"): for an upload PATCH its Content-Type, Upload-Offset
-// (ABORTED unless it is the committed size) and Content-Length; OK for other
-// routes. HandleRoute runs the same checks again.
-absl::Status PrecheckRoute(const RestCall& call);
-
 // Runs the route's handler. Statuses are the core's (or INVALID_ARGUMENT /
 // ABORTED for bad upload headers); the server maps them to HTTP.
 absl::StatusOr<RestReply> HandleRoute(const RestCall& call);

@@ -32,6 +32,8 @@ using Clock = std::chrono::steady_clock;
 
 constexpr char kJson[] = "application/json";
 constexpr char kNdjson[] = "application/x-ndjson";
+// The most of a refused request's body read and dropped to keep the connection.
+constexpr int64_t kMaxDrainBytes = int64_t{64} << 20;
 constexpr char kDashboardCsp[] =
     "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; "
     "connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; form-action 'none'";
@@ -133,6 +135,15 @@ void WriteReply(httplib::Response& res, RestReply reply) {
   }
 }
 
+bool RequestHasBody(const httplib::Request& req) {
+  if (absl::StrContains(absl::AsciiStrToLower(req.get_header_value("Transfer-Encoding")),
+                        "chunked")) {
+    return true;
+  }
+  int64_t length = 0;
+  return absl::SimpleAtoi(req.get_header_value("Content-Length"), &length) && length > 0;
+}
+
 std::optional<std::string> ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -196,11 +207,6 @@ void RestServer::Install() {
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
-
-  server_->set_expect_100_continue_handler(
-      [this](const httplib::Request& req, httplib::Response& res) {
-        return ExpectContinue(req, res);
-      });
 
   server_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
     const double seconds =
@@ -309,45 +315,6 @@ void RestServer::Install() {
   server_->Options(v1, api);
 }
 
-int RestServer::ExpectContinue(const httplib::Request& req, httplib::Response& res) {
-  scratch.start = Clock::now();
-  scratch.started = true;
-  scratch.label.clear();
-  const RouteLookup lookup = FindRoute(V1Routes(), req.method, req.path);
-  if (lookup.route == nullptr || lookup.route->body != BodyKind::kBytes) {
-    // Other bodies are small: refuse only what pre-routing would refuse.
-    int64_t length = 0;
-    if (req.method != "PATCH" &&
-        absl::SimpleAtoi(req.get_header_value("Content-Length"), &length) &&
-        length > options_.max_body_bytes) {
-      WriteError(res, WithHttpStatus(absl::ResourceExhaustedError(absl::StrCat(
-                                         "request body over ", options_.max_body_bytes, " bytes")),
-                                     413));
-      return res.status;
-    }
-    return 100;
-  }
-  scratch.label = absl::StrCat(req.method, " ", lookup.route->pattern);
-  const absl::Status status = [&]() -> absl::Status {
-    absl::StatusOr<Principal> principal = Authenticate(req);
-    if (!principal.ok()) return principal.status();
-    absl::StatusOr<std::unique_ptr<google::protobuf::Message>> request =
-        BuildRequest(*lookup.route, lookup.params, req.params, "");
-    if (!request.ok()) return request.status();
-    RestCall call;
-    call.core = core_;
-    call.principal = &*principal;
-    call.route = lookup.route;
-    call.request = request->get();
-    call.header = [&req](const std::string& name) { return req.get_header_value(name); };
-    return PrecheckRoute(call);
-  }();
-  if (status.ok()) return 100;
-  // Answered before the body: the client does not send it.
-  WriteError(res, status);
-  return res.status;
-}
-
 absl::StatusOr<Principal> RestServer::Authenticate(const httplib::Request& req) const {
   const std::string header = req.get_header_value("Authorization");
   if (header.empty()) {
@@ -378,19 +345,25 @@ void RestServer::HandleIndex(const httplib::Request& req, httplib::Response& res
 }
 
 void RestServer::HandleApi(const httplib::Request& req, httplib::Response& res,
-                           const httplib::ContentReader* reader) {
+                           const httplib::ContentReader* body_reader) {
+  // cpp-httplib hands POST/PUT/PATCH/DELETE a reader even without a body.
+  const httplib::ContentReader* reader = RequestHasBody(req) ? body_reader : nullptr;
   // A body left unread would be parsed as the next request: drain it (up to
-  // max_body_bytes) or close the connection after the response.
+  // kMaxDrainBytes) or close the connection after the response. Clients send
+  // the body even after an early final answer to "Expect: 100-continue"
+  // (curl does), so errors are answered here, after the body, and not there.
   bool body_consumed = reader == nullptr;
   bool reader_used = false;
   const auto close_if_unread = [&] {
     if (body_consumed) return;
     if (!reader_used) {
       int64_t drained = 0;
+      const int status = res.status;  // a failed read sets its own
       const bool read = (*reader)([&](const char*, size_t n) {
         drained += static_cast<int64_t>(n);
-        return drained <= options_.max_body_bytes;
+        return drained <= kMaxDrainBytes;
       });
+      res.status = status;
       if (read) return;
     }
     res.set_header("Connection", "close");

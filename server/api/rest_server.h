@@ -68,10 +68,7 @@ class RestServer {
  private:
   void Install();
   void HandleApi(const httplib::Request& req, httplib::Response& res,
-                 const httplib::ContentReader* reader);
-  // Answers "Expect: 100-continue": 100, or the error an upload PATCH would
-  // get anyway (auth, offset, content type) before its body is sent.
-  int ExpectContinue(const httplib::Request& req, httplib::Response& res);
+                 const httplib::ContentReader* body_reader);
   void HandleIndex(const httplib::Request& req, httplib::Response& res);
   // The caller of a request from its "Authorization: Bearer" header.
   absl::StatusOr<Principal> Authenticate(const httplib::Request& req) const;

@@ -1,6 +1,8 @@
 #include "server/jobs/localize_job.h"
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
 #include "common/base/status_macros.h"
 #include "nlohmann/json.hpp"
 #include "server/bag/bag_assessment.h"
@@ -36,16 +38,21 @@ nlohmann::json BagJson(const InspectedBag& b) {
           {"topics", topics}};
 }
 
+// Errors name the bag as the user uploaded it, never the server's storage path.
+absl::Status ForUser(const absl::Status& s, const std::string& path, const store::BagRecord& b) {
+  std::string msg = absl::StrReplaceAll(s.message(), {{path, b.file_name}});
+  if (!absl::StrContains(msg, b.file_name)) msg = absl::StrCat(b.file_name, ": ", msg);
+  return absl::Status(s.code(), absl::StrCat("bag ", msg));
+}
+
 absl::StatusOr<InspectedBag> Inspect(const store::BagRecord& record, store::BlobStore& blobs,
                                      const bag::SensorProfile& profile) {
-  absl::StatusOr<bag::BagSummary> summary = bag::InspectBag(blobs.Absolute(record.path), profile);
-  if (!summary.ok()) {
-    return absl::Status(summary.status().code(),
-                        absl::StrCat("bag '", record.file_name, "': ", summary.status().message()));
-  }
+  std::string path = blobs.Absolute(record.path);
+  absl::StatusOr<bag::BagSummary> summary = bag::InspectBag(path, profile);
+  if (!summary.ok()) return ForUser(summary.status(), path, record);
   bag::BagAssessment assessment = bag::Assess(*summary, profile);
   if (absl::Status s = bag::CheckProcessable(assessment); !s.ok()) {
-    return absl::Status(s.code(), absl::StrCat("bag '", record.file_name, "': ", s.message()));
+    return ForUser(s, path, record);
   }
   return InspectedBag{record, std::move(*summary), std::move(assessment)};
 }

@@ -1,6 +1,5 @@
 # End-to-end tests against the real orchardd (build it first): the REST front
-# end with curl, and the dashboard in headless Chromium. Skipped (exit 77) when
-# curl or chromium is missing.
+# end with curl, and the dashboard in headless Chromium (both from make deps).
 find_program(ORCHARD_CHROMIUM NAMES chromium chromium-browser google-chrome)
 if(NOT ORCHARD_CHROMIUM)
   set(ORCHARD_CHROMIUM chromium)
@@ -12,4 +11,4 @@ add_test(NAME dashboard_e2e
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.sh $<TARGET_FILE:orchardd>
           ${ORCHARD_CHROMIUM})
 set_tests_properties(rest_e2e dashboard_e2e PROPERTIES
-  TIMEOUT 180 SKIP_RETURN_CODE 77 LABELS e2e)
+  TIMEOUT 180 LABELS e2e)

@@ -5,8 +5,8 @@
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 CHROMIUM="${2:-chromium}"
-command -v "$CHROMIUM" >/dev/null || { echo "no $CHROMIUM: skipped"; exit 77; }
-command -v curl >/dev/null || { echo "curl missing: skipped"; exit 77; }
+command -v "$CHROMIUM" >/dev/null || { echo "no $CHROMIUM (make deps installs it)"; exit 1; }
+command -v curl >/dev/null || { echo "curl missing (make deps installs it)"; exit 1; }
 
 start_orchardd "$1"
 ORCHARD="dash-$RANDOM"

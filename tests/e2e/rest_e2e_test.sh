@@ -6,7 +6,7 @@
 # Usage: rest_e2e_test.sh PATH/TO/orchardd
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
-command -v curl >/dev/null || { echo "curl missing: skipped"; exit 77; }
+command -v curl >/dev/null || { echo "curl missing (make deps installs it)"; exit 1; }
 
 start_orchardd "$1"
 echo "orchardd at $HTTP"

@@ -17,11 +17,13 @@ add_executable(integration_test
   cli_test.cc
   lifecycle_test.cc
   python_client_test.cc
+  simulator_bag_test.cc
   upload_test.cc)
 target_include_directories(integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(integration_test PRIVATE
   ORCHARDD_PATH="$<TARGET_FILE:orchardd>"
   ORCHARD_CLI_PATH="$<TARGET_FILE:orchard>"
+  ORCHARD_SIM_PATH="$<TARGET_FILE:orchard-sim>"
   PYTHON_CLIENT_PATH="${PROJECT_SOURCE_DIR}/client/python/orchard_client.py")
 target_link_libraries(integration_test PRIVATE
   orchard_proto grpc_health_proto orchard_sha256
@@ -29,11 +31,8 @@ target_link_libraries(integration_test PRIVATE
   nlohmann_json::nlohmann_json Rosbag::storage absl::status absl::statusor
   GTest::gtest GTest::gmock GTest::gtest_main Threads::Threads)
 orchard_warnings(integration_test)
-# rosbag/bag.h (test_bags.cc) needs the rcpputils/rcutils headers too.
-target_include_directories(integration_test SYSTEM PRIVATE
-  /usr/include/rcpputils /usr/include/rcutils)
 # The tests run the binaries; build them first.
-add_dependencies(integration_test orchardd orchard)
+add_dependencies(integration_test orchardd orchard orchard-sim)
 gtest_discover_tests(integration_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS integration)

@@ -25,31 +25,22 @@ std::string ReadAll(const std::string& path) {
 
 }  // namespace
 
-CliResult RunCli(const std::vector<std::string>& args,
-                 const std::map<std::string, std::string>& env, std::chrono::seconds timeout) {
-  std::vector<std::string> argv = {OrchardCliPath()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  return RunProgram(argv, env, timeout);
-}
-
-CliResult RunProgram(const std::vector<std::string>& program_argv,
-                     const std::map<std::string, std::string>& env, std::chrono::seconds timeout) {
-  TempDir dir;
-  const std::string home = dir.File("home");
-  const std::string out_path = dir.File("stdout");
-  const std::string err_path = dir.File("stderr");
+ChildProgram::ChildProgram(const std::vector<std::string>& argv_strings,
+                           const std::map<std::string, std::string>& env)
+    : dir_(std::make_unique<TempDir>()), program_(argv_strings.at(0)) {
+  const std::string home = dir_->File("home");
   mkdir(home.c_str(), 0700);
-
-  std::vector<std::string> argv_strings = program_argv;
+  std::vector<std::string> args = argv_strings;
   std::vector<char*> argv;
-  for (auto& a : argv_strings) argv.push_back(a.data());
+  for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
 
-  const int out_fd = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  const int err_fd = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  CliResult result;
-  const pid_t pid = fork();
-  if (pid == 0) {
+  const int out_fd =
+      open(dir_->File("stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  const int err_fd =
+      open(dir_->File("stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  pid_ = fork();
+  if (pid_ == 0) {
     dup2(out_fd, STDOUT_FILENO);
     dup2(err_fd, STDERR_FILENO);
     setenv("HOME", home.c_str(), 1);
@@ -61,34 +52,66 @@ CliResult RunProgram(const std::vector<std::string>& program_argv,
   }
   close(out_fd);
   close(err_fd);
-  if (pid < 0) {
-    result.err = "fork failed";
+}
+
+ChildProgram::~ChildProgram() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+}
+
+CliResult ChildProgram::Wait(std::chrono::seconds timeout) {
+  CliResult result;
+  if (pid_ <= 0) {
+    result.err = "could not start " + program_ + "\n";
     return result;
   }
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   int status = 0;
   while (true) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) break;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      result.err = argv_strings[0] + " timed out\n";
+      kill(pid_, SIGKILL);
+      waitpid(pid_, &status, 0);
+      result.err = program_ + " timed out\n";
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  pid_ = -1;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = ReadAll(out_path);
-  result.err += ReadAll(err_path);
+  result.out = ReadAll(dir_->File("stdout"));
+  result.err += ReadAll(dir_->File("stderr"));
   return result;
+}
+
+std::string ChildProgram::StderrSoFar() const { return ReadAll(dir_->File("stderr")); }
+
+CliResult RunProgram(const std::vector<std::string>& argv,
+                     const std::map<std::string, std::string>& env, std::chrono::seconds timeout) {
+  return ChildProgram(argv, env).Wait(timeout);
+}
+
+CliResult RunCli(const std::vector<std::string>& args,
+                 const std::map<std::string, std::string>& env, std::chrono::seconds timeout) {
+  std::vector<std::string> argv = {OrchardCliPath()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return RunProgram(argv, env, timeout);
+}
+
+std::vector<std::string> CliArgsAgainst(const ServerProcess& server, std::vector<std::string> args,
+                                        const std::string& token) {
+  args.insert(args.begin(), {OrchardCliPath(), "--server", server.grpc_address(), "--token",
+                             token.empty() ? server.admin_token() : token});
+  return args;
 }
 
 CliResult RunCliAgainst(const ServerProcess& server, std::vector<std::string> args,
                         const std::string& token) {
-  args.insert(args.begin(), {"--server", server.grpc_address(), "--token",
-                             token.empty() ? server.admin_token() : token});
-  return RunCli(args);
+  return RunProgram(CliArgsAgainst(server, std::move(args), token));
 }
 
 std::string Describe(const CliResult& r) {

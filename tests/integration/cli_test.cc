@@ -80,6 +80,26 @@ TEST(CliLocalTest, UnreachableServerIsNamed) {
   EXPECT_THAT(env.err, HasSubstr(address));
 }
 
+TEST(CliLocalTest, InspectReportsUsableAndUnusableBags) {
+  TempDir dir;
+  WriteTestBag(dir.File("good.bag"));
+  WriteGarbageFile(dir.File("bad.bag"), 4096, 3);
+
+  const CliResult good = RunCli({"inspect", dir.File("good.bag")});
+  EXPECT_EQ(good.exit_code, 0) << Describe(good);
+  for (const char* topic : {"/ouster/points", "/spinnaker/image_raw", "/Odometry"}) {
+    EXPECT_THAT(good.out, HasSubstr(topic));
+  }
+  const CliResult as_json = RunCli({"--json", "inspect", dir.File("good.bag")});
+  ASSERT_EQ(as_json.exit_code, 0) << Describe(as_json);
+  const json report = json::parse(as_json.out);
+  ASSERT_EQ(report["bags"].size(), 1u);
+
+  const CliResult bad = RunCli({"inspect", dir.File("bad.bag")});
+  EXPECT_NE(bad.exit_code, 0) << Describe(bad);
+  EXPECT_THAT(bad.err, HasSubstr("bad.bag"));
+}
+
 class CliTest : public ServerTest {};
 
 TEST_F(CliTest, UploadWaitJsonAndQueries) {
@@ -104,7 +124,8 @@ TEST_F(CliTest, UploadWaitJsonAndQueries) {
   const CliResult list = RunCliAgainst(*server_, {"jobs", "list", "--json"});
   ASSERT_EQ(list.exit_code, 0) << Describe(list);
   bool listed = false;
-  for (const auto& item : json::parse(list.out)["jobs"]) listed |= item["id"] == job;
+  const json listed_jobs = json::parse(list.out);
+  for (const auto& item : listed_jobs["jobs"]) listed |= item["id"] == job;
   EXPECT_TRUE(listed) << list.out;
 
   const CliResult sessions =
@@ -120,7 +141,8 @@ TEST_F(CliTest, UploadWaitJsonAndQueries) {
   const CliResult orchards = RunCliAgainst(*server_, {"--json", "orchards", "list"});
   ASSERT_EQ(orchards.exit_code, 0) << Describe(orchards);
   bool has_north = false;
-  for (const auto& o : json::parse(orchards.out)["orchards"]) has_north |= o["name"] == "north";
+  const json listed_orchards = json::parse(orchards.out);
+  for (const auto& o : listed_orchards["orchards"]) has_north |= o["name"] == "north";
   EXPECT_TRUE(has_north) << orchards.out;
 
   for (const char* by : {"session", "row", "tree"}) {
@@ -212,6 +234,31 @@ TEST_F(CliTest, AuthFailuresAreOneLineErrors) {
   const CliResult missing = RunCliAgainst(*server_, {"jobs", "show", "999999"});
   EXPECT_EQ(missing.exit_code, 1);
   ExpectOneLineError(missing, "NOT_FOUND");
+}
+
+TEST_F(CliTest, ScopedUploaderUploadsOnlyIntoItsOrchard) {
+  ASSERT_TRUE(api_->CreateOrchard("mine").ok());
+  ASSERT_TRUE(api_->CreateOrchard("theirs").ok());
+  v1::CreateTokenResponse token;
+  ASSERT_TRUE(api_->CreateToken(v1::ROLE_UPLOADER, "mine", "field laptop", &token).ok());
+  const std::string bag = MakeBag("scoped.bag");
+
+  const CliResult ok = RunCliAgainst(
+      *server_, {"--json", "upload", bag, "--orchard", "mine", "--date", "2024-06-12", "--wait"},
+      token.secret());
+  ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
+  EXPECT_EQ(json::parse(ok.out)["state"], "succeeded");
+
+  const CliResult denied = RunCliAgainst(
+      *server_, {"upload", bag, "--orchard", "theirs", "--date", "2024-06-12"}, token.secret());
+  EXPECT_EQ(denied.exit_code, 1);
+  // Progress lines may come first; the error is the last line.
+  EXPECT_TRUE(std::regex_search(
+      denied.err, std::regex("(^|\n)orchard: error: [^\n]+ \\(PERMISSION_DENIED\\)\n$")))
+      << denied.err;
+  std::vector<v1::Session> sessions;
+  ASSERT_TRUE(api_->ListSessions("theirs", &sessions).ok());
+  EXPECT_TRUE(sessions.empty());
 }
 
 TEST_F(CliTest, TokenLookupOrder) {

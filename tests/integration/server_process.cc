@@ -96,8 +96,13 @@ absl::Status ServerProcess::Start() {
   grpc_address_.clear();
   http_address_.clear();
   log_path_ = root_.File("orchardd." + std::to_string(++runs_) + ".log");
-  std::vector<std::string> args = {OrchardServerPath(), "--data-dir",  data_dir_,    "--grpc-addr",
-                                   "127.0.0.1:0",       "--http-addr", "127.0.0.1:0"};
+  std::vector<std::string> args = {OrchardServerPath(),
+                                   "--data-dir",
+                                   data_dir_,
+                                   "--grpc-addr",
+                                   "127.0.0.1:" + std::to_string(grpc_port_),
+                                   "--http-addr",
+                                   "127.0.0.1:0"};
   args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -62,6 +62,9 @@ class ServerProcess {
   std::string Log() const;
 
   std::shared_ptr<grpc::Channel> Channel() const;
+  // A fixed gRPC port for the next Start() (0: any free port), so clients can
+  // reconnect to the same address across a restart.
+  void set_grpc_port(int port) { grpc_port_ = port; }
   // Extra arguments for the next Start() (e.g. to drop a testing flag).
   void set_extra_args(std::vector<std::string> args) { extra_args_ = std::move(args); }
 
@@ -76,6 +79,7 @@ class ServerProcess {
   std::vector<std::string> extra_args_;
   std::string log_path_;
   int runs_ = 0;
+  int grpc_port_ = 0;
   pid_t pid_ = -1;
   std::string grpc_address_;
   std::string http_address_;

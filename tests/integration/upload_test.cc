@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "client/cli/sha256_file.h"
 #include "tests/integration/cli_runner.h"
@@ -94,6 +95,45 @@ TEST_F(UploadTest, CliResumesAnUnfinishedUpload) {
   const auto out = nlohmann::json::parse(r.out);
   EXPECT_EQ(out["state"], "succeeded");
   EXPECT_EQ(out["bags"][0]["upload"], upload.name());
+  v1::Session session;
+  ASSERT_TRUE(api_->GetSession(out["session"].get<std::string>(), &session).ok());
+  ASSERT_EQ(session.bags_size(), 1);
+  EXPECT_EQ(session.bags(0).sha256(), sha);
+  EXPECT_EQ(CountStoredCopies(server_->data_dir(), size, sha), 1);
+}
+
+TEST_F(UploadTest, CliUploadSurvivesAServerCrash) {
+  // The same gRPC port across the restart, so the running CLI can reconnect.
+  server_->Kill();
+  server_->set_grpc_port(UnusedPort());
+  RestartServer();
+  const std::string path = ScratchFile("large.bin");
+  const int64_t size = int64_t{256} << 20;
+  WriteGarbageFile(path, size, 51);
+  const std::string sha = *cli::Sha256File(path);
+
+  ChildProgram cli(CliArgsAgainst(
+      *server_, {"--json", "upload", path, "--orchard", "crashy", "--date", "2024-06-12"}));
+  // Kill the server once part of the file is committed.
+  const std::string db = server_->data_dir() + "/orchard.db";
+  int64_t committed = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (committed < 16 * kChunkBytes && std::chrono::steady_clock::now() < deadline) {
+    auto open = QueryInt(db,
+                         "SELECT COALESCE(MAX(committed_size), 0) FROM uploads "
+                         "WHERE state = 'open'");
+    if (open.ok()) committed = *open;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GE(committed, 16 * kChunkBytes) << cli.StderrSoFar();
+  server_->Kill();
+  RestartServer();
+
+  const CliResult r = cli.Wait(std::chrono::seconds(300));
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_THAT(r.err, HasSubstr("resuming large.bin at offset ")) << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_GE(out["bags"][0]["resumes"].get<int>(), 1);
   v1::Session session;
   ASSERT_TRUE(api_->GetSession(out["session"].get<std::string>(), &session).ok());
   ASSERT_EQ(session.bags_size(), 1);

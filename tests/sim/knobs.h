@@ -70,8 +70,8 @@ struct SimKnobs {
   double imu_gyro_bias_rps = 0.002;
   double imu_accel_bias_mps2 = 0.05;
   // Camera.
-  double camera_scale = 0.5;
-  double camera_rate_hz = 10;
+  double camera_scale = 0.4;
+  double camera_rate_hz = 5;
   double camera_bayer = 0;
   double camera_noise_dn = 2.0;
   double camera_exposure_ms = 5.0;

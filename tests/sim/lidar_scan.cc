@@ -24,14 +24,14 @@ double Reflectivity(Material material) {
 
 }  // namespace
 
-LidarScan SimulateScan(const RayCaster& caster, const OusterBeams& beams,
-                       const Trajectory& trajectory, const geometry::Pose& body_from_lidar,
-                       double start_time_s, const SimKnobs& knobs, uint64_t noise_key) {
-  LidarScan scan;
+void SimulateScan(const RayCaster& caster, const OusterBeams& beams,
+                  const Trajectory& trajectory, const geometry::Pose& body_from_lidar,
+                  double start_time_s, const SimKnobs& knobs, uint64_t noise_key,
+                  LidarScan& scan) {
   scan.start_time_s = start_time_s;
   scan.rows = beams.rows;
   scan.columns = beams.columns;
-  scan.points.assign(static_cast<size_t>(beams.rows) * beams.columns, OusterPoint{});
+  scan.points.resize(static_cast<size_t>(beams.rows) * beams.columns);
   const double period = 1.0 / knobs.lidar_rate_hz;
   tbb::parallel_for(0, beams.columns, [&](int v) {
     const double dt = period * v / beams.columns;
@@ -41,6 +41,7 @@ LidarScan SimulateScan(const RayCaster& caster, const OusterBeams& beams,
     for (int u = 0; u < beams.rows; ++u) {
       const size_t i = static_cast<size_t>(u) * beams.columns + v;
       OusterPoint& p = scan.points[i];
+      p = OusterPoint{};
       p.t = t_ns;
       p.ring = static_cast<uint16_t>(u);
       const uint64_t key = HashKey(noise_key, i);
@@ -64,7 +65,6 @@ LidarScan SimulateScan(const RayCaster& caster, const OusterBeams& beams,
       p.intensity = static_cast<float>(std::floor(std::min(65535.0, signal + 3.0 * HashUniform(key + 4))));
     }
   });
-  return scan;
 }
 
 }  // namespace orchard::sim

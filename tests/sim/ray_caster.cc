@@ -106,6 +106,40 @@ RayCaster::RayCaster(const Scene& scene, const Eigen::Vector3d& bounds_min,
   // The fill pass advanced every start by its count: shift back.
   for (size_t i = cells; i > 0; --i) cell_start_[i] = cell_start_[i - 1];
   cell_start_[0] = 0;
+  ComputeEmptyDistance();
+}
+
+// Two-pass chamfer transform over the 26-neighbourhood: exact for the Chebyshev metric.
+void RayCaster::ComputeEmptyDistance() {
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  empty_distance_.assign(cell_start_.size() - 1, 255);
+  for (size_t i = 0; i + 1 < cell_start_.size(); ++i) {
+    if (cell_start_[i + 1] > cell_start_[i]) empty_distance_[i] = 0;
+  }
+  const auto at = [&](int x, int y, int z) -> uint8_t& {
+    return empty_distance_[(static_cast<size_t>(z) * ny + y) * nx + x];
+  };
+  const auto relax = [&](int x, int y, int z, int sign) {
+    uint8_t& d = at(x, y, z);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int order = dz * 9 + dy * 3 + dx;
+          if (order * sign >= 0) continue;  // only neighbours already visited in this pass
+          const int qx = x + dx, qy = y + dy, qz = z + dz;
+          if (qx < 0 || qy < 0 || qz < 0 || qx >= nx || qy >= ny || qz >= nz) continue;
+          const int candidate = at(qx, qy, qz) + 1;
+          if (candidate < d) d = static_cast<uint8_t>(candidate);
+        }
+      }
+    }
+  };
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) relax(x, y, z, 1);
+  for (int z = nz - 1; z >= 0; --z)
+    for (int y = ny - 1; y >= 0; --y)
+      for (int x = nx - 1; x >= 0; --x) relax(x, y, z, -1);
 }
 
 void RayCaster::Insert(uint32_t item, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
@@ -192,30 +226,41 @@ Hit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direct
     t1 = std::min(t1, tb);
   }
   if (t0 > t1) return best;
-  const Eigen::Vector3d start = origin + t0 * direction;
-  Eigen::Vector3i cell = ((start - min_) / cell_).array().floor().cast<int>().max(0).min(
-      dims_.array() - 1);
+  Eigen::Vector3i cell;
   Eigen::Vector3i step;
   Eigen::Vector3d t_next;
   Eigen::Vector3d t_delta;
+  Eigen::Vector3d inverse;
   for (int i = 0; i < 3; ++i) {
-    if (direction[i] > 0.0) {
-      step[i] = 1;
-      t_next[i] = (min_[i] + (cell[i] + 1) * cell_ - origin[i]) / direction[i];
-      t_delta[i] = cell_ / direction[i];
-    } else if (direction[i] < 0.0) {
-      step[i] = -1;
-      t_next[i] = (min_[i] + cell[i] * cell_ - origin[i]) / direction[i];
-      t_delta[i] = -cell_ / direction[i];
-    } else {
-      step[i] = 0;
-      t_next[i] = std::numeric_limits<double>::infinity();
-      t_delta[i] = std::numeric_limits<double>::infinity();
-    }
+    inverse[i] = direction[i] != 0.0 ? 1.0 / direction[i] : 0.0;
+    step[i] = direction[i] > 0.0 ? 1 : (direction[i] < 0.0 ? -1 : 0);
+    t_delta[i] = step[i] != 0 ? cell_ * std::abs(inverse[i])
+                              : std::numeric_limits<double>::infinity();
   }
+  const double inverse_cell = 1.0 / cell_;
+  const auto enter = [&](double t) {
+    for (int i = 0; i < 3; ++i) {
+      const double p = origin[i] + t * direction[i];
+      cell[i] = std::clamp(static_cast<int>(std::floor((p - min_[i]) * inverse_cell)), 0,
+                           dims_[i] - 1);
+      t_next[i] = step[i] == 0 ? std::numeric_limits<double>::infinity()
+                               : (min_[i] + (cell[i] + (step[i] > 0)) * cell_ - origin[i]) *
+                                     inverse[i];
+    }
+  };
+  enter(t0);
+  double t_here = t0;
   while (true) {
     const size_t index = (static_cast<size_t>(cell.z()) * dims_.y() + cell.y()) * dims_.x() +
                          cell.x();
+    const int empty = empty_distance_[index];
+    if (empty >= 2) {
+      // Every cell within empty - 1 steps is empty: jump over them.
+      t_here += (empty - 1) * cell_;
+      if (t_here > t1) break;
+      enter(t_here);
+      continue;
+    }
     for (uint32_t k = cell_start_[index]; k < cell_start_[index + 1]; ++k) {
       TestItem(items_[k], origin, direction, t_min, best);
     }
@@ -226,6 +271,7 @@ Hit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direct
     if (best.t <= cell_exit || cell_exit > t1) break;
     cell[axis] += step[axis];
     if (cell[axis] < 0 || cell[axis] >= dims_[axis]) break;
+    t_here = cell_exit;
     t_next[axis] += t_delta[axis];
   }
   return best;

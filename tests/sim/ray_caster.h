@@ -21,7 +21,7 @@ struct Hit {
 class RayCaster {
  public:
   RayCaster(const Scene& scene, const Eigen::Vector3d& bounds_min,
-            const Eigen::Vector3d& bounds_max, double cell_m = 0.1);
+            const Eigen::Vector3d& bounds_max, double cell_m = 0.075);
 
   // `direction` must be unit; hits at t in (t_min, t_max].
   Hit Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -33,6 +33,7 @@ class RayCaster {
  private:
   void Insert(uint32_t item, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
               bool count_only);
+  void ComputeEmptyDistance();
   bool TestItem(uint32_t item, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
                 Hit& best) const;
 
@@ -43,6 +44,7 @@ class RayCaster {
   Eigen::Vector3i dims_;
   std::vector<uint32_t> cell_start_;
   std::vector<uint32_t> items_;
+  std::vector<uint8_t> empty_distance_;  // Chebyshev distance (cells) to the nearest item
 };
 
 }  // namespace orchard::sim

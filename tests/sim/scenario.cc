@@ -58,10 +58,17 @@ absl::StatusOr<SimKnobs> ScenarioKnobs(const std::string& name) {
     knobs.rows = 1;
     knobs.trees_per_row = 10;
     knobs.sessions = 4;
+    knobs.lidar_columns = 1024;
+    knobs.camera_scale = 0.4;
+    knobs.camera_rate_hz = 5;
   } else if (name == "season") {
     knobs.rows = 2;
     knobs.trees_per_row = 30;
     knobs.sessions = 5;
+    knobs.lidar_columns = 512;
+    knobs.camera_scale = 0.4;
+    knobs.camera_rate_hz = 5;
+    knobs.walk_speed_mps = 1.0;
   } else {
     return absl::NotFoundError(absl::StrCat("unknown scenario ", name,
                                             " (tiny, row, season)"));

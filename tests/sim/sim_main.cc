@@ -24,7 +24,10 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "override a knob: key=value (repeatable)");
   app.add_flag("--list-knobs", list_knobs, "print the knobs of --scenario with defaults, units");
   app.add_flag("--quiet", quiet, "no progress bar");
-  app.add_option("--save-frames", frames_dir, "save a few rendered frames of session 0 as PNG");
+  int frames_session = 0;
+  app.add_option("--save-frames", frames_dir, "save a few rendered frames (upright PNG) here");
+  app.add_option("--frames-session", frames_session, "session whose frames --save-frames saves")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   absl::StatusOr<SimKnobs> knobs = ScenarioKnobs(scenario);
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
   options.knobs = *knobs;
   options.progress = !quiet;
   options.frames_dir = frames_dir;
+  options.frames_session = frames_session;
   absl::StatusOr<SimSummary> summary = RunSimulation(options);
   if (!summary.ok()) {
     std::fprintf(stderr, "orchard-sim: %s\n", std::string(summary.status().message()).c_str());

@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
 
 #include "camera_renderer.h"
 #include "default_rig.h"
@@ -134,8 +138,8 @@ TEST(LidarScanTest, RaysStopAtTheFirstSurface) {
   scene.discs.push_back({start * Eigen::Vector3d(5.0, 0.0, 0.0), -facing, 3.0, 1});
   const RayCaster caster(scene, near_centre.array() - 6.0, near_centre.array() + 6.0);
   const OusterBeams beams = MakeOusterBeams(512);
-  const LidarScan scan = SimulateScan(caster, beams, trajectory, geometry::Pose::Identity(),
-                                      0.0, knobs, 7);
+  LidarScan scan;
+  SimulateScan(caster, beams, trajectory, geometry::Pose::Identity(), 0.0, knobs, 7, scan);
   int on_near = 0;
   int on_far = 0;
   for (int u = 0; u < scan.rows; ++u) {
@@ -338,7 +342,8 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
   const std::string a = TempDir("a");
   const std::string b = TempDir("b");
   const std::string knobs =
-      "--set trees_per_row=2 --set camera_scale=0.1 --set walk_speed_mps=1.6";
+      "--set trees_per_row=2 --set camera_scale=0.1 --set walk_speed_mps=1.6 "
+      "--set lidar_columns=512 --set lidar_rate_hz=5";
   ASSERT_EQ(RunSim("--scenario tiny --seed 5 --out " + a + " " + knobs), 0);
   ASSERT_EQ(RunSim("--scenario tiny --seed 5 --out " + b + " " + knobs), 0);
   const std::string truth = ReadFile(a + "/ground_truth.json");
@@ -375,6 +380,51 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
       geometry::LoadRigCalibration(a + "/calibration.yaml");
   ASSERT_TRUE(calibration.ok()) << calibration.status();
   EXPECT_EQ(calibration->camera.width, 245);
+
+  rosbag::Bag bag(a + "/session_0_2024-07-19.bag", rosbag::bagmode::Read);
+  std::map<std::string, int> counts;
+  std::map<std::string, std::string> types;
+  std::vector<ros::Time> image_stamps;
+  std::vector<ros::Time> mask_stamps;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    ++counts[m.getTopic()];
+    types[m.getTopic()] = m.getDataType();
+    if (m.getTopic() == "/ouster/points" && counts[m.getTopic()] == 1) {
+      const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+      ASSERT_NE(cloud, nullptr);
+      EXPECT_EQ(cloud->height, 128u);
+      EXPECT_EQ(cloud->width, 512u);
+      EXPECT_EQ(cloud->point_step, 48u);
+      EXPECT_EQ(cloud->header.frame_id, "os_sensor");
+      std::vector<std::string> names;
+      for (const auto& field : cloud->fields) names.push_back(field.name);
+      EXPECT_EQ(names, (std::vector<std::string>{"x", "y", "z", "intensity", "t",
+                                                 "reflectivity", "ring", "ambient", "range"}));
+    }
+    if (m.getTopic() == "/spinnaker/image_raw") {
+      const auto image = m.instantiate<sensor_msgs::Image>();
+      EXPECT_EQ(image->encoding, "rgb8");
+      image_stamps.push_back(image->header.stamp);
+    }
+    if (m.getTopic() == "/fruit_masks") {
+      const auto image = m.instantiate<sensor_msgs::Image>();
+      EXPECT_EQ(image->encoding, "mono16");
+      mask_stamps.push_back(image->header.stamp);
+    }
+  }
+  EXPECT_EQ(types["/ouster/points"], "sensor_msgs/PointCloud2");
+  EXPECT_EQ(types["/ouster/imu"], "sensor_msgs/Imu");
+  EXPECT_EQ(types["/spinnaker/camera_info"], "sensor_msgs/CameraInfo");
+  EXPECT_EQ(types["/Odometry"], "nav_msgs/Odometry");
+  EXPECT_EQ(types["/gps/fix"], "sensor_msgs/NavSatFix");
+  EXPECT_EQ(types["/tf_static"], "tf2_msgs/TFMessage");
+  EXPECT_EQ(counts["/tf_static"], 1);
+  EXPECT_GT(counts["/ouster/points"], 30);
+  EXPECT_EQ(counts["/Odometry"], counts["/ouster/points"]);
+  EXPECT_GT(counts["/ouster/imu"], 9 * counts["/ouster/points"]);
+  EXPECT_EQ(image_stamps, mask_stamps);
+  EXPECT_GT(image_stamps.size(), 10u);
+  bag.close();
   std::filesystem::remove_all(a);
   std::filesystem::remove_all(b);
 }

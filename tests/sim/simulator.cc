@@ -90,13 +90,22 @@ absl::Status WriteText(const std::string& path, const std::string& text) {
   return absl::OkStatus();
 }
 
+// Upright (rotated back), full size and a 0.45 preview small enough for docs.
+void WriteUpright(const std::string& stem, const cv::Mat& bgr) {
+  cv::Mat upright;
+  cv::rotate(bgr, upright, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 9};
+  cv::imwrite(stem + ".png", upright, params);
+  cv::Mat preview;
+  cv::resize(upright, preview, cv::Size(), 0.45, 0.45, cv::INTER_AREA);
+  cv::imwrite(stem + "_preview.png", preview, params);
+}
+
 void SaveFrame(const std::string& dir, int index, const CameraFrame& frame,
                const cv::Mat& masks) {
   cv::Mat bgr;
   cv::cvtColor(frame.rgb, bgr, cv::COLOR_RGB2BGR);
-  cv::Mat upright;
-  cv::rotate(bgr, upright, cv::ROTATE_90_COUNTERCLOCKWISE);
-  cv::imwrite(absl::StrCat(dir, "/frame_", index, ".png"), upright);
+  WriteUpright(absl::StrCat(dir, "/frame_", index), bgr);
   if (masks.empty()) return;
   cv::Mat overlay = bgr.clone();
   for (int y = 0; y < masks.rows; ++y) {
@@ -108,8 +117,7 @@ void SaveFrame(const std::string& dir, int index, const CameraFrame& frame,
       overlay.at<cv::Vec3b>(y, x) = 0.4 * overlay.at<cv::Vec3b>(y, x) + 0.6 * color;
     }
   }
-  cv::rotate(overlay, upright, cv::ROTATE_90_COUNTERCLOCKWISE);
-  cv::imwrite(absl::StrCat(dir, "/frame_", index, "_masks.png"), upright);
+  WriteUpright(absl::StrCat(dir, "/frame_", index, "_masks"), overlay);
 }
 
 }  // namespace
@@ -195,6 +203,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
     const std::vector<int> saved_frames = {images_total / 4, images_total / 2,
                                            3 * images_total / 4};
 
+    LidarScan scan;
     std::vector<int> frames_visible(model.fruits.size(), 0);
     std::vector<double> best_fraction(model.fruits.size(), 0.0);
     Progress progress{options.progress, s, sessions};
@@ -211,8 +220,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
           bag.WriteGps(stamp, gps.Fix(trajectory.WorldFromBody(t).translation(), t, key));
           break;
         case Event::kScan: {
-          const LidarScan scan =
-              SimulateScan(caster, beams, trajectory, rig.body_from_lidar, t, knobs, key);
+          SimulateScan(caster, beams, trajectory, rig.body_from_lidar, t, knobs, key, scan);
           bag.WriteScan(stamp, scan);
           ++summary.scans;
           const double end = t + scan_period;
@@ -248,7 +256,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
             bag.WriteMasks(stamp, masks.labels);
             mask_labels = masks.labels;
           }
-          if (s == 0 && !options.frames_dir.empty()) {
+          if (s == options.frames_session && !options.frames_dir.empty()) {
             for (size_t f = 0; f < saved_frames.size(); ++f) {
               if (saved_frames[f] == i) {
                 SaveFrame(options.frames_dir, static_cast<int>(f), frame, mask_labels);

@@ -15,7 +15,8 @@ struct SimOptions {
   std::string out_dir;
   SimKnobs knobs;
   bool progress = true;
-  std::string frames_dir;  // when set, a few rendered frames of session 0 are saved as PNG
+  std::string frames_dir;  // when set, a few rendered frames are saved as PNG
+  int frames_session = 0;  // of this session
 
   absl::Status Validate() const;
 };
