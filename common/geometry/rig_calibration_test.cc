@@ -10,7 +10,7 @@ namespace {
 const std::string kRigPath = std::string(ORCHARD_SHARED_DIR) + "/data/orchard-rig/rig.yaml";
 
 TEST(RigCalibrationTest, LoadsTheRealRig) {
-  if (!std::ifstream(kRigPath)) GTEST_SKIP() << "no " << kRigPath;
+  ASSERT_TRUE(std::ifstream(kRigPath).good()) << "no " << kRigPath;
   const absl::StatusOr<RigCalibration> rig = LoadRigCalibration(kRigPath, "2024-07-19");
   ASSERT_TRUE(rig.ok()) << rig.status();
   EXPECT_EQ(rig->camera.width, 2448);

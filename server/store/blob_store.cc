@@ -46,7 +46,38 @@ absl::Status SyncDir(const std::string& dir) {
   return absl::OkStatus();
 }
 
+std::string Hex(const unsigned char* md, unsigned int len) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < len; ++i) {
+    out += kHex[md[i] >> 4];
+    out += kHex[md[i] & 15];
+  }
+  return out;
+}
+
+using DigestCtx = std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)>;
+
+DigestCtx NewSha256() {
+  DigestCtx ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+  EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
+  return ctx;
+}
+
 }  // namespace
+
+// SHA-256 state of each partial upload whose bytes arrived in order.
+struct BlobStore::RunningDigests {
+  struct Entry {
+    DigestCtx ctx = NewSha256();
+    int64_t offset = 0;
+  };
+  std::mutex mu;
+  std::map<int64_t, Entry> by_upload;
+};
+
+BlobStore::BlobStore(std::string data_dir)
+    : dir_(std::move(data_dir)), digests_(std::make_shared<RunningDigests>()) {}
 
 bool IsHexSha256(absl::string_view s) {
   if (s.size() != 64) return false;
@@ -59,8 +90,7 @@ bool IsHexSha256(absl::string_view s) {
 absl::StatusOr<std::string> Sha256OfFile(const std::string& path) {
   Fd fd(open(path.c_str(), O_RDONLY));
   if (fd.get() < 0) return Errno("open", path);
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
-  EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
+  DigestCtx ctx = NewSha256();
   std::vector<char> buf(1 << 20);
   while (true) {
     ssize_t n = read(fd.get(), buf.data(), buf.size());
@@ -71,13 +101,7 @@ absl::StatusOr<std::string> Sha256OfFile(const std::string& path) {
   unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
   EVP_DigestFinal_ex(ctx.get(), md, &len);
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (unsigned int i = 0; i < len; ++i) {
-    out += kHex[md[i] >> 4];
-    out += kHex[md[i] & 15];
-  }
-  return out;
+  return Hex(md, len);
 }
 
 absl::StatusOr<BlobStore> BlobStore::Open(const std::string& data_dir) {
@@ -118,6 +142,15 @@ absl::Status BlobStore::WriteAt(int64_t upload_id, int64_t offset, absl::string_
   if (ftruncate(fd.get(), static_cast<off_t>(offset + static_cast<int64_t>(data.size()))) != 0) {
     return Errno("truncate", path);
   }
+  std::lock_guard<std::mutex> lock(digests_->mu);
+  if (offset == 0) digests_->by_upload.erase(upload_id);
+  auto [it, fresh] = digests_->by_upload.try_emplace(upload_id);
+  if (it->second.offset == offset && (offset == 0 || !fresh)) {
+    EVP_DigestUpdate(it->second.ctx.get(), data.data(), data.size());
+    it->second.offset += static_cast<int64_t>(data.size());
+  } else {
+    digests_->by_upload.erase(it);  // out of order: PartSha256 re-reads the file
+  }
   return absl::OkStatus();
 }
 
@@ -128,6 +161,18 @@ int64_t BlobStore::PartSize(int64_t upload_id) const {
 }
 
 absl::StatusOr<std::string> BlobStore::PartSha256(int64_t upload_id) const {
+  {
+    std::lock_guard<std::mutex> lock(digests_->mu);
+    auto it = digests_->by_upload.find(upload_id);
+    if (it != digests_->by_upload.end() && it->second.offset == PartSize(upload_id)) {
+      DigestCtx copy(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+      EVP_MD_CTX_copy_ex(copy.get(), it->second.ctx.get());
+      unsigned char md[EVP_MAX_MD_SIZE];
+      unsigned int len = 0;
+      EVP_DigestFinal_ex(copy.get(), md, &len);
+      return Hex(md, len);
+    }
+  }
   return Sha256OfFile(PartPath(upload_id));
 }
 
@@ -149,11 +194,19 @@ absl::StatusOr<std::string> BlobStore::Promote(int64_t upload_id, const std::str
     return rel;
   }
   if (rename(part.c_str(), Absolute(rel).c_str()) != 0) return Errno("rename", part);
+  {
+    std::lock_guard<std::mutex> lock(digests_->mu);
+    digests_->by_upload.erase(upload_id);
+  }
   if (absl::Status s = SyncDir(Absolute(rel_dir)); !s.ok()) return s;
   return rel;
 }
 
-void BlobStore::RemovePart(int64_t upload_id) { unlink(PartPath(upload_id).c_str()); }
+void BlobStore::RemovePart(int64_t upload_id) {
+  unlink(PartPath(upload_id).c_str());
+  std::lock_guard<std::mutex> lock(digests_->mu);
+  digests_->by_upload.erase(upload_id);
+}
 
 int64_t BlobStore::FreeBytes() const {
   struct statvfs v;

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include "absl/strings/string_view.h"
 
@@ -18,6 +21,8 @@ class BlobStore {
   absl::Status WriteAt(int64_t upload_id, int64_t offset, absl::string_view data);
   // Bytes actually on disk for a partial upload (0 when none).
   int64_t PartSize(int64_t upload_id) const;
+  // From the digest kept while the chunks arrived in order; re-reads the file
+  // when that is not available (e.g. after a restart).
   absl::StatusOr<std::string> PartSha256(int64_t upload_id) const;
   // Makes the part file durable and moves it to its content address; returns
   // the bag's path relative to the data dir.
@@ -28,9 +33,11 @@ class BlobStore {
   int64_t FreeBytes() const;
 
  private:
-  explicit BlobStore(std::string data_dir) : dir_(std::move(data_dir)) {}
+  struct RunningDigests;
+  explicit BlobStore(std::string data_dir);
   std::string PartPath(int64_t upload_id) const;
   std::string dir_;
+  std::shared_ptr<RunningDigests> digests_;
 };
 
 bool IsHexSha256(absl::string_view s);

@@ -23,14 +23,6 @@ add_library(orchard_sim
   trajectory.cc)
 target_include_directories(orchard_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(orchard_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-# rosbag/bag.h -> pluginlib -> class_loader needs rcpputils, rcutils (not in Rosbag::storage yet).
-set(ORCHARD_SIM_ROS_INCLUDES)
-foreach(_dir /usr/include/rcpputils /usr/include/rcutils)
-  if(EXISTS ${_dir})
-    list(APPEND ORCHARD_SIM_ROS_INCLUDES ${_dir})
-  endif()
-endforeach()
-target_include_directories(orchard_sim SYSTEM PRIVATE ${ORCHARD_SIM_ROS_INCLUDES})
 target_link_libraries(orchard_sim
   PUBLIC orchard_geometry Eigen3::Eigen absl::status absl::statusor absl::strings
          opencv_core opencv_imgproc opencv_imgcodecs
@@ -47,7 +39,6 @@ target_link_libraries(orchard_sim_test PRIVATE orchard_sim Rosbag::storage TBB::
 target_compile_definitions(orchard_sim_test PRIVATE
   ORCHARD_SHARED_DIR="${ORCHARD_SHARED_DIR}"
   ORCHARD_SIM_BINARY="$<TARGET_FILE:orchard-sim>")
-target_include_directories(orchard_sim_test SYSTEM PRIVATE ${ORCHARD_SIM_ROS_INCLUDES})
 add_dependencies(orchard_sim_test orchard-sim)
 orchard_warnings(orchard_sim_test)
 gtest_discover_tests(orchard_sim_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -87,7 +87,7 @@ TEST(ScenarioTest, DatesAreTheRealSeason) {
 TEST(OusterBeamsTest, MatchTheRealMetadata) {
   const std::string path =
       std::string(ORCHARD_SHARED_DIR) + "/data/orchard-rig/ouster_os0_128_2048x10_metadata.json";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
+  ASSERT_TRUE(std::filesystem::exists(path)) << "no " << path << " (../shared beside the checkout)";
   const nlohmann::json metadata = nlohmann::json::parse(ReadFile(path));
   for (int i = 0; i < 128; ++i) {
     EXPECT_NEAR(BeamAltitudeDeg(i), metadata["beam_altitude_angles"][i].get<double>(), 1e-9);

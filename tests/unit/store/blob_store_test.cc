@@ -53,6 +53,29 @@ TEST(BlobStoreTest, RewriteAtOffsetDropsStaleTail) {
   EXPECT_EQ(*blobs->PartSha256(3), kAbc);
 }
 
+TEST(BlobStoreTest, DigestIsRightAfterARestartMidUpload) {
+  testing::TempDir dir;
+  {
+    auto blobs = BlobStore::Open(dir.path());
+    ASSERT_TRUE(blobs->WriteAt(5, 0, "a").ok());
+  }
+  auto restarted = BlobStore::Open(dir.path());
+  ASSERT_TRUE(restarted->WriteAt(5, 1, "bc").ok());
+  EXPECT_EQ(*restarted->PartSha256(5), kAbc);
+}
+
+TEST(BlobStoreTest, RunningDigestMatchesFileDigest) {
+  testing::TempDir dir;
+  auto blobs = BlobStore::Open(dir.path());
+  std::string data(3 << 20, 'q');
+  for (size_t i = 0; i < data.size(); ++i) data[i] = static_cast<char>(i * 7 + i / 1000);
+  for (size_t off = 0; off < data.size(); off += 1 << 20) {
+    ASSERT_TRUE(blobs->WriteAt(9, static_cast<int64_t>(off), data.substr(off, 1 << 20)).ok());
+  }
+  std::string running = *blobs->PartSha256(9);
+  EXPECT_EQ(running, *Sha256OfFile(dir.path() + "/uploads/9.part"));
+}
+
 TEST(BlobStoreTest, PromoteRejectsNonHexDigest) {
   testing::TempDir dir;
   auto blobs = BlobStore::Open(dir.path());
