@@ -10,7 +10,10 @@ rm -rf "$work"
 mkdir -p "$work"
 
 echo "== simulating the 'tiny' orchard (2 sessions) into $work/sim"
-"$bin/orchard-sim" --scenario tiny --seed 1 --out "$work/sim"
+"$bin/orchard-sim" --scenario tiny --seed 1 --out "$work/sim" --quiet
+first_bag=$(ls "$work"/sim/session_*.bag | head -1)
+echo "== what $(basename "$first_bag") holds (orchard inspect, local)"
+"$bin/orchard" inspect "$first_bag"
 
 echo "== starting orchardd (data dir $work/server)"
 "$bin/orchardd" --data-dir "$work/server" --grpc-addr 127.0.0.1:0 --http-addr 127.0.0.1:0 \
