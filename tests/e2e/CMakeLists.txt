@@ -10,5 +10,8 @@ add_test(NAME rest_e2e
 add_test(NAME dashboard_e2e
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.sh $<TARGET_FILE:orchardd>
           ${ORCHARD_CHROMIUM})
-set_tests_properties(rest_e2e dashboard_e2e PROPERTIES
+add_test(NAME tls_e2e
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tls_e2e_test.sh $<TARGET_FILE:orchardd>
+          $<TARGET_FILE:orchard>)
+set_tests_properties(rest_e2e dashboard_e2e tls_e2e PROPERTIES
   TIMEOUT 180 LABELS e2e)
