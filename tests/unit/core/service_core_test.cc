@@ -128,6 +128,20 @@ TEST_F(ServiceCoreTest, LimitsAndBadInput) {
   EXPECT_EQ(past.status().code(), absl::StatusCode::kOutOfRange);
 }
 
+TEST_F(ServiceCoreTest, RefusesUploadsThatWouldFillTheDisk) {
+  ServiceLimits limits;
+  limits.min_free_disk_bytes = int64_t{1} << 60;
+  ServiceCore tight(store_.get(), blobs_.get(), queue_.get(), limits);
+  v1::CreateUploadRequest r;
+  r.set_orchard("farm");
+  r.set_file_name("a.bag");
+  r.set_sha256(kAbcSha);
+  r.set_size_bytes(3);
+  auto out = tight.CreateUpload(admin_, r);
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_NE(std::string(out.status().message()).find("disk space"), std::string::npos);
+}
+
 TEST_F(ServiceCoreTest, RolesAndScopes) {
   Principal viewer{"T2", v1::ROLE_VIEWER, ""};
   Principal scoped{"T3", v1::ROLE_UPLOADER, "farm"};
