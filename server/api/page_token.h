@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 #include "absl/strings/string_view.h"
 
 #include "absl/status/statusor.h"
@@ -18,5 +19,16 @@ absl::StatusOr<int64_t> DecodePageToken(absl::string_view token, absl::string_vi
 // page_size 0 means `default_size`; negative is InvalidArgument; larger than
 // `max_size` is clamped.
 absl::StatusOr<int> PageSize(int requested, int default_size, int max_size);
+
+// Fills a page from `rows` (fetched with one row more than `size`, so a next
+// page is known to exist): `add` for the first `size` rows; the token of the
+// next page when there is one, else "".
+template <typename Row, typename Add>
+std::string FillPage(const std::vector<Row>& rows, int size, absl::string_view fingerprint,
+                     Add add) {
+  for (int i = 0; i < static_cast<int>(rows.size()) && i < size; ++i) add(rows[i]);
+  if (static_cast<int>(rows.size()) <= size) return "";
+  return EncodePageToken(fingerprint, rows[size - 1].id);
+}
 
 }  // namespace orchard::api

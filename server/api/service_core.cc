@@ -70,12 +70,9 @@ absl::StatusOr<v1::ListOrchardsResponse> ServiceCore::ListOrchards(
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::OrchardRecord> rows,
                            store_->ListOrchards({after, size + 1}, ScopeOf(p)));
   v1::ListOrchardsResponse out;
-  for (int i = 0; i < static_cast<int>(rows.size()) && i < size; ++i) {
-    *out.add_orchards() = ToProto(rows[i]);
-  }
-  if (static_cast<int>(rows.size()) > size) {
-    out.set_next_page_token(EncodePageToken("orchards", rows[size - 1].id));
-  }
+  out.set_next_page_token(FillPage(rows, size, "orchards", [&](const auto& row) {
+    *out.add_orchards() = ToProto(row);
+  }));
   return out;
 }
 
@@ -140,12 +137,9 @@ absl::StatusOr<v1::ListSessionsResponse> ServiceCore::ListSessions(
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::SessionRecord> rows,
                            store_->ListSessions(orchard_id, ScopeOf(p), {after, size + 1}));
   v1::ListSessionsResponse out;
-  for (int i = 0; i < static_cast<int>(rows.size()) && i < size; ++i) {
-    *out.add_sessions() = ToProto(rows[i]);
-  }
-  if (static_cast<int>(rows.size()) > size) {
-    out.set_next_page_token(EncodePageToken(fingerprint, rows[size - 1].id));
-  }
+  out.set_next_page_token(FillPage(rows, size, fingerprint, [&](const auto& row) {
+    *out.add_sessions() = ToProto(row);
+  }));
   return out;
 }
 

@@ -47,12 +47,9 @@ absl::StatusOr<v1::ListJobsResponse> ServiceCore::ListJobs(const Principal& p,
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::JobRecord> rows,
                            store_->ListJobs(f, {after, size + 1}));
   v1::ListJobsResponse out;
-  for (int i = 0; i < static_cast<int>(rows.size()) && i < size; ++i) {
-    *out.add_jobs() = ToProto(rows[i]);
-  }
-  if (static_cast<int>(rows.size()) > size) {
-    out.set_next_page_token(EncodePageToken(fingerprint, rows[size - 1].id));
-  }
+  out.set_next_page_token(FillPage(rows, size, fingerprint, [&](const auto& row) {
+    *out.add_jobs() = ToProto(row);
+  }));
   return out;
 }
 
@@ -141,12 +138,9 @@ absl::StatusOr<v1::ListFruitsResponse> ServiceCore::ListFruits(const Principal& 
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::FruitRecord> rows,
                            store_->ListFruits(f, {after, size + 1}));
   v1::ListFruitsResponse out;
-  for (int i = 0; i < static_cast<int>(rows.size()) && i < size; ++i) {
-    *out.add_fruits() = ToProto(rows[i]);
-  }
-  if (static_cast<int>(rows.size()) > size) {
-    out.set_next_page_token(EncodePageToken(fingerprint, rows[size - 1].id));
-  }
+  out.set_next_page_token(FillPage(rows, size, fingerprint, [&](const auto& row) {
+    *out.add_fruits() = ToProto(row);
+  }));
   ORCHARD_ASSIGN_OR_RETURN(int64_t total, store_->CountFruitsMatching(f));
   out.set_total_size(total);
   return out;

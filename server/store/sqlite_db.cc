@@ -29,6 +29,13 @@ absl::Status SqliteError(sqlite3* db, int rc, absl::string_view what) {
   }
 }
 
+std::string InFilter(absl::string_view column, size_t n) {
+  if (n == 0) return "";
+  std::string out = absl::StrCat(" AND ", column, " IN (");
+  for (size_t i = 0; i < n; ++i) out += i ? ",?" : "?";
+  return out + ")";
+}
+
 Statement::Statement(Statement&& o) noexcept
     : db_(std::exchange(o.db_, nullptr)), stmt_(std::exchange(o.stmt_, nullptr)) {}
 

@@ -76,6 +76,9 @@ class SqliteDb {
 
 absl::Status SqliteError(sqlite3* db, int rc, absl::string_view what);
 
+// " AND column IN (?,?,...)" for n values; "" when n is 0 (no filter).
+std::string InFilter(absl::string_view column, size_t n);
+
 // Runs fn inside BEGIN IMMEDIATE ... COMMIT, rolling back when fn fails.
 template <typename Fn>
 absl::Status InTransaction(SqliteDb& db, Fn&& fn) {

@@ -95,11 +95,7 @@ absl::StatusOr<std::vector<OrchardRecord>> SqliteStore::ListOrchards(
   using Out = absl::StatusOr<std::vector<OrchardRecord>>;
   return WithReader<Out>([&](SqliteDb& db) -> Out {
     std::string sql = absl::StrCat("SELECT ", kOrchardColumns, " FROM orchards o WHERE o.id > ?");
-    if (!scope.empty()) {
-      sql += " AND o.name IN (";
-      for (size_t i = 0; i < scope.size(); ++i) sql += i ? ",?" : "?";
-      sql += ")";
-    }
+    sql += InFilter("o.name", scope.size());
     sql += " ORDER BY o.id LIMIT ?";
     ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare(sql));
     int i = 1;

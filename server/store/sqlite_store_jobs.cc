@@ -67,11 +67,7 @@ absl::StatusOr<std::vector<JobRecord>> SqliteStore::ListJobs(const JobFilter& f,
     if (f.orchard_id) sql += " AND j.orchard_id = ?";
     if (f.session_id) sql += " AND j.session_id = ?";
     if (f.state) sql += " AND j.state = ?";
-    if (!f.orchard_scope.empty()) {
-      sql += " AND o.name IN (";
-      for (size_t i = 0; i < f.orchard_scope.size(); ++i) sql += i ? ",?" : "?";
-      sql += ")";
-    }
+    sql += InFilter("o.name", f.orchard_scope.size());
     sql += " ORDER BY j.id LIMIT ?";
     ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare(sql));
     int i = 1;

@@ -236,11 +236,7 @@ absl::StatusOr<std::vector<SessionRecord>> SqliteStore::ListSessions(
   return WithReader<Out>([&](SqliteDb& db) -> Out {
     std::string sql = absl::StrCat("SELECT ", kSessionColumns, " WHERE s.id > ?");
     if (orchard_id) sql += " AND s.orchard_id = ?";
-    if (!scope.empty()) {
-      sql += " AND o.name IN (";
-      for (size_t i = 0; i < scope.size(); ++i) sql += i ? ",?" : "?";
-      sql += ")";
-    }
+    sql += InFilter("o.name", scope.size());
     sql += " ORDER BY s.id LIMIT ?";
     ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare(sql));
     int i = 1;
