@@ -16,6 +16,8 @@ add_executable(orchard
   cli_error.cc
   client_context.cc
   date.cc
+  eval_input_json.cc
+  eval_report_format.cc
   export_format.cc
   job_format.cc
   job_watch.cc
@@ -23,6 +25,7 @@ add_executable(orchard
   progress_bar.cc
   session_format.cc
   counts_command.cc
+  eval_command.cc
   export_command.cc
   inspect_command.cc
   jobs_command.cc
@@ -32,7 +35,7 @@ add_executable(orchard
   upload_command.cc)
 target_include_directories(orchard PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(orchard PRIVATE
-  orchard_sha256 orchard_proto orchard_bag
+  orchard_sha256 orchard_proto orchard_bag orchard_metrics
   gRPC::grpc++ protobuf::libprotobuf nlohmann_json::nlohmann_json CLI11::CLI11)
 orchard_warnings(orchard)
 

@@ -20,6 +20,7 @@ void AddOrchardsCommand(CLI::App& app, const GlobalOptions& global, CommandActio
 void AddCountsCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void AddExportCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void AddInspectCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void AddEvalCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void AddTokensCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 
 }  // namespace orchard::cli

@@ -40,6 +40,7 @@ int Run(int argc, char** argv) {
   AddCountsCommand(app, global, action);
   AddExportCommand(app, global, action);
   AddInspectCommand(app, global, action);
+  AddEvalCommand(app, global, action);
   AddTokensCommand(app, global, action);
   try {
     app.parse(argc, argv);

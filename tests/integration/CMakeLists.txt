@@ -36,3 +36,15 @@ add_dependencies(integration_test orchardd orchard orchard-sim)
 gtest_discover_tests(integration_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS integration)
+
+# `orchard eval` on a hand-made ground truth + export pair: needs only the orchard binary.
+add_executable(eval_cli_test eval_cli_test.cc)
+target_compile_definitions(eval_cli_test PRIVATE
+  ORCHARD_CLI_PATH="$<TARGET_FILE:orchard>"
+  EVAL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/eval_data")
+target_include_directories(eval_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(eval_cli_test PRIVATE
+  nlohmann_json::nlohmann_json GTest::gtest GTest::gmock GTest::gtest_main)
+orchard_warnings(eval_cli_test)
+add_dependencies(eval_cli_test orchard)
+gtest_discover_tests(eval_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)

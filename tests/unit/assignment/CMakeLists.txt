@@ -1,0 +1,4 @@
+add_executable(assignment_test hungarian_test.cc)
+target_link_libraries(assignment_test PRIVATE orchard_assignment GTest::gtest GTest::gtest_main)
+orchard_warnings(assignment_test)
+gtest_discover_tests(assignment_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS assignment)
