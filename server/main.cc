@@ -132,8 +132,6 @@ int Run(const ServerConfig& config, const char* argv0) {
   int grpc_port = 0;
   builder.AddListeningPort(config.grpc_addr, GrpcCredentials(config), &grpc_port);
   builder.SetMaxReceiveMessageSize(4 << 20);
-  // A larger per-stream flow-control window: uploads stream 1 MiB chunks.
-  builder.AddChannelArgument(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 16 << 20);
   auto services = api::MakeGrpcServices(&core, &metrics);
   for (auto& s : services) builder.RegisterService(s.get());
   std::unique_ptr<grpc::Server> grpc_server = builder.BuildAndStart();

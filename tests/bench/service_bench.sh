@@ -44,7 +44,7 @@ loc=$(curl -s -D - -o /dev/null -H "$auth" -H 'Content-Type: application/json' \
   "http://$http/v1/uploads" | tr -d '\r' | sed -n 's/^[Ll]ocation: //p')
 t0=$(now)
 code=$(curl -s -o /dev/null -w '%{http_code}' -X PATCH -H "$auth" -H 'Upload-Offset: 0' \
-  -H 'Content-Type: application/offset+octet-stream' --data-binary @"$work/file.bin" "http://$http$loc")
+  -H 'Content-Type: application/offset+octet-stream' -H 'Expect:' -T "$work/file.bin" "http://$http$loc")
 t1=$(now)
 rest_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')
 
