@@ -1,5 +1,8 @@
 // orchardd: wiring only. Store, jobs, service core, gRPC and REST front ends.
 #include <fcntl.h>
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -10,10 +13,6 @@
 #include <iostream>
 #include <memory>
 #include <thread>
-
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
-#include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
@@ -115,9 +114,8 @@ int Run(const ServerConfig& config, const char* argv0) {
   metrics.SetCollectCallback([st](api::Metrics& m) {
     auto counts = st->CountJobsByState();
     if (!counts.ok()) return;
-    for (auto s : {store::JobState::kQueued, store::JobState::kRunning,
-                   store::JobState::kSucceeded, store::JobState::kFailed,
-                   store::JobState::kCancelled}) {
+    for (auto s : {store::JobState::kQueued, store::JobState::kRunning, store::JobState::kSucceeded,
+                   store::JobState::kFailed, store::JobState::kCancelled}) {
       double n = 0;
       for (const auto& [state, c] : *counts) {
         if (state == s) n = static_cast<double>(c);
@@ -197,8 +195,7 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", c.tls_cert, "PEM certificate: serve gRPC and HTTP over TLS");
   app.add_option("--tls-key", c.tls_key, "PEM private key for --tls-cert");
   app.add_option("--web-root", c.web_root, "dashboard files (default: the built-in copy)");
-  app.add_option("--log-level", c.log_level, "trace|debug|info|warn|error")
-      ->capture_default_str();
+  app.add_option("--log-level", c.log_level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--job-stage-delay-ms", c.job_stage_delay_ms,
                  "testing aid: sleep this long at every job stage boundary")
       ->capture_default_str();

@@ -8,8 +8,8 @@ namespace orchard::geometry {
 
 absl::Status CameraModel::Validate() const {
   if (width <= 0 || height <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("camera size must be positive, got ", width,
-                                                   "x", height));
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera size must be positive, got ", width, "x", height));
   }
   if (!(fx > 0.0) || !(fy > 0.0)) {
     return absl::InvalidArgumentError("camera focal lengths must be positive");

@@ -23,7 +23,7 @@ CameraModel RigCamera() {
 TEST(CameraModelTest, ProjectUnprojectRoundTrip) {
   const CameraModel camera = RigCamera();
   for (const Eigen::Vector2d& pixel : {Eigen::Vector2d(0, 0), Eigen::Vector2d(1200, 1000),
-                                      Eigen::Vector2d(2447, 2047), Eigen::Vector2d(100, 1900)}) {
+                                       Eigen::Vector2d(2447, 2047), Eigen::Vector2d(100, 1900)}) {
     const Eigen::Vector3d ray = Unproject(camera, pixel);
     EXPECT_NEAR(ray.norm(), 1.0, 1e-12);
     const auto back = Project(camera, 3.0 * ray);

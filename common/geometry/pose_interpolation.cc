@@ -15,9 +15,8 @@ Pose InterpolatePoseAt(const std::vector<StampedPose>& poses, double time_s) {
   if (poses.empty()) return Pose::Identity();
   if (time_s <= poses.front().time_s) return poses.front().pose;
   if (time_s >= poses.back().time_s) return poses.back().pose;
-  const auto after = std::upper_bound(
-      poses.begin(), poses.end(), time_s,
-      [](double t, const StampedPose& p) { return t < p.time_s; });
+  const auto after = std::upper_bound(poses.begin(), poses.end(), time_s,
+                                      [](double t, const StampedPose& p) { return t < p.time_s; });
   const auto before = after - 1;
   const double span = after->time_s - before->time_s;
   const double alpha = span > 0.0 ? (time_s - before->time_s) / span : 0.0;

@@ -1,8 +1,8 @@
 #include "geometry/pose_interpolation.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace orchard::geometry {
 namespace {
@@ -16,10 +16,9 @@ TEST(PoseInterpolationTest, HalfwayIsHalfTheRotationAndTranslation) {
 }
 
 TEST(PoseInterpolationTest, InterpolatesAtTimeAndClamps) {
-  const std::vector<StampedPose> poses = {
-      {0.0, MakePoseXyzRpy({0, 0, 0}, 0, 0, 0)},
-      {1.0, MakePoseXyzRpy({1, 0, 0}, 0, 0, 0.2)},
-      {3.0, MakePoseXyzRpy({1, 2, 0}, 0, 0, 0.4)}};
+  const std::vector<StampedPose> poses = {{0.0, MakePoseXyzRpy({0, 0, 0}, 0, 0, 0)},
+                                          {1.0, MakePoseXyzRpy({1, 0, 0}, 0, 0, 0.2)},
+                                          {3.0, MakePoseXyzRpy({1, 2, 0}, 0, 0, 0.4)}};
   EXPECT_NEAR(InterpolatePoseAt(poses, 2.0).translation().y(), 1.0, 1e-12);
   EXPECT_NEAR(YawOf(InterpolatePoseAt(poses, 2.0)), 0.3, 1e-12);
   EXPECT_NEAR(InterpolatePoseAt(poses, -5.0).translation().x(), 0.0, 1e-12);

@@ -24,14 +24,14 @@ absl::StatusOr<std::vector<double>> Numbers(const YamlNode* node, size_t size,
 
 absl::StatusOr<Pose> ParseExtrinsic(const YamlNode* node, const std::string& what) {
   if (node == nullptr) return Pose::Identity();
-  absl::StatusOr<std::vector<double>> t = Numbers(node->Find("translation"), 3,
-                                                  absl::StrCat(what, ".translation"));
+  absl::StatusOr<std::vector<double>> t =
+      Numbers(node->Find("translation"), 3, absl::StrCat(what, ".translation"));
   if (!t.ok()) return t.status();
-  absl::StatusOr<std::vector<double>> q = Numbers(node->Find("quaternion_xyzw"), 4,
-                                                  absl::StrCat(what, ".quaternion_xyzw"));
+  absl::StatusOr<std::vector<double>> q =
+      Numbers(node->Find("quaternion_xyzw"), 4, absl::StrCat(what, ".quaternion_xyzw"));
   if (!q.ok()) return q.status();
-  return MakePose({(*t)[0], (*t)[1], (*t)[2]}, Eigen::Quaterniond((*q)[3], (*q)[0], (*q)[1],
-                                                                   (*q)[2]));
+  return MakePose({(*t)[0], (*t)[1], (*t)[2]},
+                  Eigen::Quaterniond((*q)[3], (*q)[0], (*q)[1], (*q)[2]));
 }
 
 const YamlNode* PickIntrinsics(const YamlNode& camera, const std::string& date) {
@@ -87,8 +87,7 @@ std::string ExtrinsicYaml(const std::string& name, const Pose& pose) {
 absl::Status RigCalibration::Validate() const {
   if (absl::Status status = camera.Validate(); !status.ok()) return status;
   const auto orthonormal = [](const Pose& pose) {
-    return (pose.linear() * pose.linear().transpose() - Eigen::Matrix3d::Identity()).norm() <
-           1e-6;
+    return (pose.linear() * pose.linear().transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-6;
   };
   if (!orthonormal(body_from_camera) || !orthonormal(body_from_lidar)) {
     return absl::InvalidArgumentError("extrinsic rotations must be orthonormal");
@@ -173,10 +172,12 @@ std::string RigCalibrationToYaml(const RigCalibration& rig) {
   return absl::StrCat(
       "# LiDAR-camera rig (format of shared/data/orchard-rig/rig.yaml).\n"
       "# Extrinsics are static TF parent -> child: p_parent = R * p_child + t.\n"
-      "lidar:\n  points_topic: ", rig.points_topic, "\n  imu_topic: ", rig.imu_topic,
-      "\ncamera:\n  topic: ", rig.image_topic, "\n  info_topic: ", rig.camera_info_topic,
-      "\n  resolution_wh: [", c.width, ", ", c.height, "]\n  rotated_90deg_before_use: false\n"
-      "  model: pinhole-radtan\n  intrinsics: ", FormatList({c.fx, c.fy, c.cx, c.cy}),
+      "lidar:\n  points_topic: ",
+      rig.points_topic, "\n  imu_topic: ", rig.imu_topic, "\ncamera:\n  topic: ", rig.image_topic,
+      "\n  info_topic: ", rig.camera_info_topic, "\n  resolution_wh: [", c.width, ", ", c.height,
+      "]\n  rotated_90deg_before_use: false\n"
+      "  model: pinhole-radtan\n  intrinsics: ",
+      FormatList({c.fx, c.fy, c.cx, c.cy}),
       "        # fx, fy, cx, cy\n  distortion: ", FormatList({c.k1, c.k2, c.p1, c.p2}),
       "        # k1, k2, p1, p2\n  time_offset_s: ", Format(rig.camera_time_offset_s), "\n",
       ExtrinsicYaml("extrinsic_body_to_camera", rig.body_from_camera),

@@ -40,8 +40,7 @@ TEST(RigCalibrationTest, WrittenYamlReadsBack) {
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->camera.width, 612);
   EXPECT_NEAR(back->camera.fx, 355.4, 1e-9);
-  EXPECT_NEAR((back->body_from_camera.matrix() - rig.body_from_camera.matrix()).norm(), 0.0,
-              1e-7);
+  EXPECT_NEAR((back->body_from_camera.matrix() - rig.body_from_camera.matrix()).norm(), 0.0, 1e-7);
 }
 
 TEST(RigCalibrationTest, RejectsMissingCamera) {

@@ -185,8 +185,8 @@ absl::StatusOr<YamlNode> ParseYaml(const std::string& text) {
   absl::StatusOr<YamlNode> root = ParseBlock(lines, pos, lines[0].indent);
   if (!root.ok()) return root.status();
   if (pos != lines.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("line ", lines[pos].number,
-                                                   ": unexpected indentation"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("line ", lines[pos].number, ": unexpected indentation"));
   }
   return root;
 }

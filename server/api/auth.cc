@@ -27,14 +27,13 @@ store::Role FromProto(v1::Role r) { return static_cast<store::Role>(static_cast<
 
 absl::Status Authorize(const Principal& p, v1::Role needed, const std::string& orchard) {
   if (p.role < needed) {
-    return absl::PermissionDeniedError(
-        absl::StrCat("this needs the ", v1::Role_Name(needed), " role; the token has ",
-                     v1::Role_Name(p.role)));
+    return absl::PermissionDeniedError(absl::StrCat(
+        "this needs the ", v1::Role_Name(needed), " role; the token has ", v1::Role_Name(p.role)));
   }
   if (!p.orchard_scope.empty() && orchard != p.orchard_scope) {
-    return absl::PermissionDeniedError(absl::StrCat(
-        "the token is scoped to orchard '", p.orchard_scope, "'",
-        orchard.empty() ? "" : absl::StrCat(", not '", orchard, "'")));
+    return absl::PermissionDeniedError(
+        absl::StrCat("the token is scoped to orchard '", p.orchard_scope, "'",
+                     orchard.empty() ? "" : absl::StrCat(", not '", orchard, "'")));
   }
   return absl::OkStatus();
 }

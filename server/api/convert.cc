@@ -28,8 +28,12 @@ v1::SessionState ToProto(store::SessionState s) {
   return v1::SESSION_STATE_UNSPECIFIED;
 }
 
-v1::JobState ToProto(store::JobState s) { return static_cast<v1::JobState>(static_cast<int>(s) + 1); }
-store::JobState FromProto(v1::JobState s) { return static_cast<store::JobState>(static_cast<int>(s) - 1); }
+v1::JobState ToProto(store::JobState s) {
+  return static_cast<v1::JobState>(static_cast<int>(s) + 1);
+}
+store::JobState FromProto(v1::JobState s) {
+  return static_cast<store::JobState>(static_cast<int>(s) - 1);
+}
 v1::JobKind ToProto(store::JobKind k) { return static_cast<v1::JobKind>(static_cast<int>(k) + 1); }
 
 v1::Orchard ToProto(const store::OrchardRecord& o) {

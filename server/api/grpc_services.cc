@@ -1,4 +1,3 @@
-#include "absl/strings/string_view.h"
 #include "server/api/grpc_services.h"
 
 #include <chrono>
@@ -7,6 +6,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "orchard/v1/job.grpc.pb.h"
 #include "orchard/v1/orchard.grpc.pb.h"
 #include "orchard/v1/query.grpc.pb.h"
@@ -67,13 +67,13 @@ class Frontend {
   Metrics* metrics_;
 };
 
-#define ORCHARD_UNARY(Service, Method)                                                      \
-  grpc::Status Method(grpc::ServerContext* ctx, const v1::Method##Request* req,             \
-                      v1::Method##Response* resp) override {                                \
-    return fe_.Unary(ctx, "/orchard.v1." #Service "/" #Method, req, resp,                   \
-                     [this](const Principal& p, const v1::Method##Request& r) {             \
-                       return fe_.core()->Method(p, r);                                     \
-                     });                                                                    \
+#define ORCHARD_UNARY(Service, Method)                                          \
+  grpc::Status Method(grpc::ServerContext* ctx, const v1::Method##Request* req, \
+                      v1::Method##Response* resp) override {                    \
+    return fe_.Unary(ctx, "/orchard.v1." #Service "/" #Method, req, resp,       \
+                     [this](const Principal& p, const v1::Method##Request& r) { \
+                       return fe_.core()->Method(p, r);                         \
+                     });                                                        \
   }
 
 class OrchardServiceImpl final : public v1::OrchardService::Service {

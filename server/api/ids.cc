@@ -1,4 +1,3 @@
-#include "absl/strings/string_view.h"
 #include "server/api/ids.h"
 
 #include <cctype>
@@ -6,6 +5,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 
 namespace orchard::api {
 
@@ -19,9 +19,8 @@ absl::StatusOr<int64_t> ParseId(char prefix, absl::string_view text, absl::strin
   int64_t id = 0;
   if (digits.empty() || !absl::SimpleAtoi(digits, &id) || id <= 0 ||
       digits.find_first_not_of("0123456789") != absl::string_view::npos) {
-    return absl::InvalidArgumentError(absl::StrCat("malformed ", what, " id '", text,
-                                                   "' (expected ", std::string(1, prefix),
-                                                   "<number>)"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "malformed ", what, " id '", text, "' (expected ", std::string(1, prefix), "<number>)"));
   }
   return id;
 }

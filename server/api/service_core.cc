@@ -1,8 +1,8 @@
-#include "absl/strings/string_view.h"
 #include "server/api/service_core.h"
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "common/base/status_macros.h"
 #include "server/api/auth.h"
 #include "server/api/convert.h"
@@ -64,15 +64,14 @@ absl::StatusOr<v1::GetOrchardResponse> ServiceCore::GetOrchard(const Principal& 
 absl::StatusOr<v1::ListOrchardsResponse> ServiceCore::ListOrchards(
     const Principal& p, const v1::ListOrchardsRequest& r) {
   ORCHARD_RETURN_IF_ERROR(Authorize(p, v1::ROLE_VIEWER, p.orchard_scope));
-  ORCHARD_ASSIGN_OR_RETURN(int size,
-                           PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
+  ORCHARD_ASSIGN_OR_RETURN(
+      int size, PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
   ORCHARD_ASSIGN_OR_RETURN(int64_t after, DecodePageToken(r.page_token(), "orchards"));
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::OrchardRecord> rows,
                            store_->ListOrchards({after, size + 1}, ScopeOf(p)));
   v1::ListOrchardsResponse out;
-  out.set_next_page_token(FillPage(rows, size, "orchards", [&](const auto& row) {
-    *out.add_orchards() = ToProto(row);
-  }));
+  out.set_next_page_token(FillPage(rows, size, "orchards",
+                                   [&](const auto& row) { *out.add_orchards() = ToProto(row); }));
   return out;
 }
 
@@ -130,16 +129,15 @@ absl::StatusOr<v1::ListSessionsResponse> ServiceCore::ListSessions(
   } else {
     ORCHARD_RETURN_IF_ERROR(Authorize(p, v1::ROLE_VIEWER, p.orchard_scope));
   }
-  ORCHARD_ASSIGN_OR_RETURN(int size,
-                           PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
+  ORCHARD_ASSIGN_OR_RETURN(
+      int size, PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
   std::string fingerprint = absl::StrCat("sessions:", r.orchard());
   ORCHARD_ASSIGN_OR_RETURN(int64_t after, DecodePageToken(r.page_token(), fingerprint));
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::SessionRecord> rows,
                            store_->ListSessions(orchard_id, ScopeOf(p), {after, size + 1}));
   v1::ListSessionsResponse out;
-  out.set_next_page_token(FillPage(rows, size, fingerprint, [&](const auto& row) {
-    *out.add_sessions() = ToProto(row);
-  }));
+  out.set_next_page_token(FillPage(rows, size, fingerprint,
+                                   [&](const auto& row) { *out.add_sessions() = ToProto(row); }));
   return out;
 }
 
@@ -152,8 +150,8 @@ absl::StatusOr<v1::DeleteSessionResponse> ServiceCore::DeleteSession(
   return v1::DeleteSessionResponse();
 }
 
-absl::StatusOr<v1::CreateTokenResponse> ServiceCore::CreateToken(
-    const Principal& p, const v1::CreateTokenRequest& r) {
+absl::StatusOr<v1::CreateTokenResponse> ServiceCore::CreateToken(const Principal& p,
+                                                                 const v1::CreateTokenRequest& r) {
   ORCHARD_RETURN_IF_ERROR(Authorize(p, v1::ROLE_ADMIN, ""));
   if (r.role() == v1::ROLE_UNSPECIFIED || !v1::Role_IsValid(r.role())) {
     return absl::InvalidArgumentError("role is required (ROLE_VIEWER, ROLE_UPLOADER, ROLE_ADMIN)");
@@ -182,8 +180,8 @@ absl::StatusOr<v1::ListTokensResponse> ServiceCore::ListTokens(const Principal& 
   return out;
 }
 
-absl::StatusOr<v1::DeleteTokenResponse> ServiceCore::DeleteToken(
-    const Principal& p, const v1::DeleteTokenRequest& r) {
+absl::StatusOr<v1::DeleteTokenResponse> ServiceCore::DeleteToken(const Principal& p,
+                                                                 const v1::DeleteTokenRequest& r) {
   ORCHARD_RETURN_IF_ERROR(Authorize(p, v1::ROLE_ADMIN, ""));
   ORCHARD_ASSIGN_OR_RETURN(int64_t id, ParseId('T', r.id(), "token"));
   ORCHARD_RETURN_IF_ERROR(store_->DeleteToken(id));

@@ -3,9 +3,9 @@
 #include <chrono>
 #include <memory>
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "orchard/v1/job.pb.h"
 #include "orchard/v1/orchard.pb.h"
 #include "orchard/v1/query.pb.h"

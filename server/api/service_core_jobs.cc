@@ -40,16 +40,15 @@ absl::StatusOr<v1::ListJobsResponse> ServiceCore::ListJobs(const Principal& p,
     f.state = FromProto(r.state());
   }
   if (!p.orchard_scope.empty()) f.orchard_scope = {p.orchard_scope};
-  ORCHARD_ASSIGN_OR_RETURN(int size,
-                           PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
+  ORCHARD_ASSIGN_OR_RETURN(
+      int size, PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
   std::string fingerprint = absl::StrCat("jobs:", r.orchard(), ":", r.session(), ":", r.state());
   ORCHARD_ASSIGN_OR_RETURN(int64_t after, DecodePageToken(r.page_token(), fingerprint));
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::JobRecord> rows,
                            store_->ListJobs(f, {after, size + 1}));
   v1::ListJobsResponse out;
-  out.set_next_page_token(FillPage(rows, size, fingerprint, [&](const auto& row) {
-    *out.add_jobs() = ToProto(row);
-  }));
+  out.set_next_page_token(
+      FillPage(rows, size, fingerprint, [&](const auto& row) { *out.add_jobs() = ToProto(row); }));
   return out;
 }
 
@@ -94,8 +93,8 @@ absl::StatusOr<v1::GetCountsResponse> ServiceCore::GetCounts(const Principal& p,
     ORCHARD_ASSIGN_OR_RETURN(int64_t sid, ParseId('S', r.session(), "session"));
     ORCHARD_ASSIGN_OR_RETURN(store::SessionRecord s, store_->GetSession(sid));
     if (s.orchard_id != o.id) {
-      return absl::NotFoundError(absl::StrCat("session ", r.session(), " is not in orchard '",
-                                              r.orchard(), "'"));
+      return absl::NotFoundError(
+          absl::StrCat("session ", r.session(), " is not in orchard '", r.orchard(), "'"));
     }
     session = sid;
   }
@@ -131,16 +130,15 @@ absl::StatusOr<v1::ListFruitsResponse> ServiceCore::ListFruits(const Principal& 
     f.session_id = sid;
   }
   if (!r.tree().empty()) f.tree = r.tree();
-  ORCHARD_ASSIGN_OR_RETURN(int size,
-                           PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
+  ORCHARD_ASSIGN_OR_RETURN(
+      int size, PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
   std::string fingerprint = absl::StrCat("fruits:", r.orchard(), ":", r.session(), ":", r.tree());
   ORCHARD_ASSIGN_OR_RETURN(int64_t after, DecodePageToken(r.page_token(), fingerprint));
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::FruitRecord> rows,
                            store_->ListFruits(f, {after, size + 1}));
   v1::ListFruitsResponse out;
-  out.set_next_page_token(FillPage(rows, size, fingerprint, [&](const auto& row) {
-    *out.add_fruits() = ToProto(row);
-  }));
+  out.set_next_page_token(FillPage(rows, size, fingerprint,
+                                   [&](const auto& row) { *out.add_fruits() = ToProto(row); }));
   ORCHARD_ASSIGN_OR_RETURN(int64_t total, store_->CountFruitsMatching(f));
   out.set_total_size(total);
   return out;

@@ -76,9 +76,9 @@ absl::StatusOr<v1::CreateUploadResponse> ServiceCore::CreateUpload(
   }
   int64_t free_bytes = blobs_->FreeBytes();
   if (free_bytes >= 0 && free_bytes - r.size_bytes() < limits_.min_free_disk_bytes) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "not enough disk space for a bag of ", r.size_bytes(), " bytes: ", free_bytes,
-        " bytes free and ", limits_.min_free_disk_bytes, " must stay free"));
+    return absl::ResourceExhaustedError(
+        absl::StrCat("not enough disk space for a bag of ", r.size_bytes(), " bytes: ", free_bytes,
+                     " bytes free and ", limits_.min_free_disk_bytes, " must stay free"));
   }
   ORCHARD_ASSIGN_OR_RETURN(store::UploadRecord u, store_->CreateUpload(rec));
   *out.mutable_upload() = ToProto(u);
@@ -93,8 +93,8 @@ absl::StatusOr<v1::WriteResponse> ServiceCore::WriteChunk(const Principal& p,
   ORCHARD_RETURN_IF_ERROR(Authorize(p, v1::ROLE_UPLOADER, u.orchard));
   v1::WriteResponse out;
   if (u.complete) {
-    if (r.data().empty() || r.write_offset() + static_cast<int64_t>(r.data().size()) ==
-                                u.size_bytes) {
+    if (r.data().empty() ||
+        r.write_offset() + static_cast<int64_t>(r.data().size()) == u.size_bytes) {
       out.set_committed_size(u.size_bytes);
       *out.mutable_upload() = ToProto(u);
       return out;
@@ -114,8 +114,8 @@ absl::StatusOr<v1::WriteResponse> ServiceCore::WriteChunk(const Principal& p,
   }
   int64_t end = committed + static_cast<int64_t>(r.data().size());
   if (end > u.size_bytes) {
-    return absl::OutOfRangeError(absl::StrCat("chunk ends at ", end, ", past the declared size ",
-                                              u.size_bytes));
+    return absl::OutOfRangeError(
+        absl::StrCat("chunk ends at ", end, ", past the declared size ", u.size_bytes));
   }
   if (!r.data().empty()) {
     ORCHARD_RETURN_IF_ERROR(blobs_->WriteAt(id, committed, r.data()));
@@ -128,7 +128,8 @@ absl::StatusOr<v1::WriteResponse> ServiceCore::WriteChunk(const Principal& p,
     return out;
   }
   if (end != u.size_bytes) {
-    return absl::InvalidArgumentError(absl::StrCat("finish_write at ", end, " bytes but the file "
+    return absl::InvalidArgumentError(absl::StrCat("finish_write at ", end,
+                                                   " bytes but the file "
                                                    "was declared as ",
                                                    u.size_bytes, " bytes"));
   }
@@ -137,9 +138,9 @@ absl::StatusOr<v1::WriteResponse> ServiceCore::WriteChunk(const Principal& p,
     blobs_->RemovePart(id);
     store_->SetUploadCommitted(id, 0).IgnoreError();
     spdlog::warn("upload U{} ({}): checksum mismatch, reset", id, u.file_name);
-    return absl::InvalidArgumentError(
-        absl::StrCat("SHA-256 of the received bytes (", sha, ") does not match the declared ",
-                     u.sha256, "; the upload was reset, send the file again"));
+    return absl::InvalidArgumentError(absl::StrCat("SHA-256 of the received bytes (", sha,
+                                                   ") does not match the declared ", u.sha256,
+                                                   "; the upload was reset, send the file again"));
   }
   ORCHARD_ASSIGN_OR_RETURN(std::string path, blobs_->Promote(id, sha));
   ORCHARD_ASSIGN_OR_RETURN(store::UploadRecord done,

@@ -92,10 +92,9 @@ void JobQueue::RunOne(const store::JobRecord& job) {
   spdlog::info("job J{} ({}) session S{} started, attempt {}", job.id, store::ToString(job.kind),
                job.session_id.value_or(0), job.attempts);
   auto it = runners_.find(job.kind);
-  absl::Status s = it == runners_.end()
-                       ? absl::UnimplementedError(absl::StrCat("no runner for job kind ",
-                                                               store::ToString(job.kind)))
-                       : absl::OkStatus();
+  absl::Status s = it == runners_.end() ? absl::UnimplementedError(absl::StrCat(
+                                              "no runner for job kind ", store::ToString(job.kind)))
+                                        : absl::OkStatus();
   if (s.ok()) {
     JobContext ctx(job, store_, blobs_, &stopping_, owner_, options_.lease_ms,
                    options_.stage_delay_ms, [this] { Notify(); });
@@ -111,15 +110,15 @@ void JobQueue::RunOne(const store::JobRecord& job) {
     recorded = store_->ReleaseJob(job.id, "re-queued at server shutdown");
   } else if (absl::IsCancelled(s)) {
     spdlog::info("job J{} cancelled: {}", job.id, std::string(s.message()));
-    recorded = store_->FinishJob(job.id, store::JobState::kCancelled,
-                                 static_cast<int>(s.code()), std::string(s.message()), "{}");
+    recorded = store_->FinishJob(job.id, store::JobState::kCancelled, static_cast<int>(s.code()),
+                                 std::string(s.message()), "{}");
   } else {
     spdlog::warn("job J{} failed: {}", job.id, s.ToString());
     recorded = store_->FinishJob(job.id, store::JobState::kFailed, static_cast<int>(s.code()),
                                  std::string(s.message()), "{}");
   }
-  if (!recorded.ok()) spdlog::error("job J{}: recording its end failed: {}", job.id,
-                                    recorded.ToString());
+  if (!recorded.ok())
+    spdlog::error("job J{}: recording its end failed: {}", job.id, recorded.ToString());
 }
 
 }  // namespace orchard::jobs

@@ -1,4 +1,3 @@
-#include "absl/strings/string_view.h"
 #include "server/store/blob_store.h"
 
 #include <fcntl.h>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 
 namespace orchard::store {
 namespace fs = std::filesystem;

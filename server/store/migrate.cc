@@ -17,9 +17,9 @@ absl::StatusOr<int> ApplyMigrations(SqliteDb& db, const std::vector<Migration>& 
   if (!current.ok()) return current.status();
   int latest = migrations.empty() ? 0 : migrations.back().version;
   if (*current > latest) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("database schema version ", *current, " is newer than this binary's ",
-                     latest, "; upgrade orchardd"));
+    return absl::FailedPreconditionError(absl::StrCat("database schema version ", *current,
+                                                      " is newer than this binary's ", latest,
+                                                      "; upgrade orchardd"));
   }
   for (const Migration& m : migrations) {
     if (m.version <= *current) continue;

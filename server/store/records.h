@@ -20,7 +20,7 @@ struct BagRecord {
   int64_t id = 0;
   std::string sha256;
   int64_t size_bytes = 0;
-  std::string path;  // relative to the data dir
+  std::string path;       // relative to the data dir
   std::string file_name;  // as uploaded (set when read through a session)
 };
 

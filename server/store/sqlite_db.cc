@@ -1,9 +1,9 @@
-#include "absl/strings/string_view.h"
 #include "server/store/sqlite_db.h"
 
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 
 namespace orchard::store {
 
@@ -67,9 +67,7 @@ Statement& Statement::Bind(int i, absl::string_view v) {
   return *this;
 }
 
-Statement& Statement::Bind(int i, std::optional<double> v) {
-  return v ? Bind(i, *v) : BindNull(i);
-}
+Statement& Statement::Bind(int i, std::optional<double> v) { return v ? Bind(i, *v) : BindNull(i); }
 
 Statement& Statement::BindNull(int i) {
   sqlite3_bind_null(stmt_, i);

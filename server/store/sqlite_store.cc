@@ -23,8 +23,7 @@ absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string
     ORCHARD_ASSIGN_OR_RETURN(SqliteDb r, SqliteDb::Open(path));
     pool.push_back(std::move(r));
   }
-  return std::unique_ptr<SqliteStore>(
-      new SqliteStore(std::move(writer), std::move(pool), version));
+  return std::unique_ptr<SqliteStore>(new SqliteStore(std::move(writer), std::move(pool), version));
 }
 
 SqliteStore::SqliteStore(SqliteDb writer, std::vector<SqliteDb> readers, int schema_version)
@@ -113,20 +112,18 @@ absl::StatusOr<std::vector<OrchardRecord>> SqliteStore::ListOrchards(
 }
 
 absl::StatusOr<TokenRecord> SqliteStore::CreateToken(const TokenRecord& t) {
-  return WithWriter<absl::StatusOr<TokenRecord>>(
-      [&](SqliteDb& db) -> absl::StatusOr<TokenRecord> {
-        ORCHARD_ASSIGN_OR_RETURN(
-            Statement st,
-            db.Prepare("INSERT INTO tokens (name, hash, role, orchard, create_time) "
-                       "VALUES (?, ?, ?, ?, ?)"));
-        TokenRecord out = t;
-        out.create_time_ms = NowMs();
-        st.Bind(1, t.name).Bind(2, t.hash).Bind(3, ToString(t.role)).Bind(4, t.orchard);
-        st.Bind(5, out.create_time_ms);
-        ORCHARD_RETURN_IF_ERROR(st.Run());
-        out.id = db.LastInsertId();
-        return out;
-      });
+  return WithWriter<absl::StatusOr<TokenRecord>>([&](SqliteDb& db) -> absl::StatusOr<TokenRecord> {
+    ORCHARD_ASSIGN_OR_RETURN(
+        Statement st, db.Prepare("INSERT INTO tokens (name, hash, role, orchard, create_time) "
+                                 "VALUES (?, ?, ?, ?, ?)"));
+    TokenRecord out = t;
+    out.create_time_ms = NowMs();
+    st.Bind(1, t.name).Bind(2, t.hash).Bind(3, ToString(t.role)).Bind(4, t.orchard);
+    st.Bind(5, out.create_time_ms);
+    ORCHARD_RETURN_IF_ERROR(st.Run());
+    out.id = db.LastInsertId();
+    return out;
+  });
 }
 
 absl::StatusOr<std::optional<TokenRecord>> SqliteStore::FindTokenByHash(const std::string& hash) {

@@ -58,13 +58,11 @@ class SqliteStore final : public Store {
   absl::Status RenewLease(int64_t job_id, const std::string& owner,
                           int64_t lease_until_ms) override;
   absl::Status ReleaseJob(int64_t job_id, const std::string& reason) override;
-  absl::StatusOr<int> RequeueAbandonedJobs(const std::string& live_owner,
-                                           int64_t now_ms) override;
+  absl::StatusOr<int> RequeueAbandonedJobs(const std::string& live_owner, int64_t now_ms) override;
   absl::Status SetJobProgress(int64_t job_id, const std::string& stage, double fraction,
                               const std::string& message) override;
   absl::Status FinishJob(int64_t job_id, JobState state, int error_code,
-                         const std::string& error_message,
-                         const std::string& result_json) override;
+                         const std::string& error_message, const std::string& result_json) override;
   absl::StatusOr<std::vector<std::pair<JobState, int64_t>>> CountJobsByState() override;
 
   absl::Status StoreLocalizeResult(const LocalizeResult& r) override;

@@ -183,8 +183,8 @@ absl::StatusOr<int> SqliteStore::RequeueAbandonedJobs(const std::string& live_ow
   });
 }
 
-absl::Status SqliteStore::SetJobProgress(int64_t job_id, const std::string& stage,
-                                         double fraction, const std::string& message) {
+absl::Status SqliteStore::SetJobProgress(int64_t job_id, const std::string& stage, double fraction,
+                                         const std::string& message) {
   return WithWriter<absl::Status>([&](SqliteDb& db) -> absl::Status {
     ORCHARD_ASSIGN_OR_RETURN(
         Statement st, db.Prepare("UPDATE jobs SET stage = ?, fraction = ?, message = ? WHERE id = "

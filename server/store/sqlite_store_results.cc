@@ -9,8 +9,8 @@ namespace orchard::store {
 namespace {
 
 absl::Status DeleteSessionResults(SqliteDb& db, int64_t session_id) {
-  for (const char* sql : {"DELETE FROM bag_topics WHERE session_id = ?",
-                          "DELETE FROM fruits WHERE session_id = ?"}) {
+  for (const char* sql :
+       {"DELETE FROM bag_topics WHERE session_id = ?", "DELETE FROM fruits WHERE session_id = ?"}) {
     ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare(sql));
     st.Bind(1, session_id);
     ORCHARD_RETURN_IF_ERROR(st.Run());
@@ -23,9 +23,9 @@ absl::Status InsertFruits(SqliteDb& db, const LocalizeResult& r) {
       Statement fruit,
       db.Prepare("INSERT INTO fruits (session_id, job_id, tree_id, x, y, z, diameter_m, "
                  "diameter_sigma_m, observation_count) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"));
-  ORCHARD_ASSIGN_OR_RETURN(
-      Statement size, db.Prepare("INSERT INTO fruit_sizes (fruit_id, session_id, diameter_m, "
-                                 "sigma_m, method, points) VALUES (?, ?, ?, ?, ?, ?)"));
+  ORCHARD_ASSIGN_OR_RETURN(Statement size,
+                           db.Prepare("INSERT INTO fruit_sizes (fruit_id, session_id, diameter_m, "
+                                      "sigma_m, method, points) VALUES (?, ?, ?, ?, ?, ?)"));
   ORCHARD_ASSIGN_OR_RETURN(
       Statement obs,
       db.Prepare("INSERT INTO observations (fruit_id, frame, stamp, box_x0, box_y0, box_x1, "
@@ -60,9 +60,8 @@ absl::Status InsertFruits(SqliteDb& db, const LocalizeResult& r) {
 
 absl::Status InsertTopics(SqliteDb& db, const LocalizeResult& r) {
   ORCHARD_ASSIGN_OR_RETURN(
-      Statement st,
-      db.Prepare("INSERT INTO bag_topics (session_id, bag_id, topic, type, messages, "
-                 "first_stamp, last_stamp) VALUES (?, ?, ?, ?, ?, ?, ?)"));
+      Statement st, db.Prepare("INSERT INTO bag_topics (session_id, bag_id, topic, type, messages, "
+                               "first_stamp, last_stamp) VALUES (?, ?, ?, ?, ?, ?, ?)"));
   for (const BagTopicRecord& t : r.topics) {
     st.Bind(1, r.session_id).Bind(2, t.bag_id).Bind(3, t.topic).Bind(4, t.type);
     st.Bind(5, t.messages).Bind(6, t.first_stamp).Bind(7, t.last_stamp);
@@ -189,8 +188,9 @@ absl::StatusOr<int64_t> SqliteStore::CountFruitsMatching(const FruitFilter& f) {
   });
 }
 
-absl::StatusOr<std::vector<CountRecord>> SqliteStore::CountFruits(
-    int64_t orchard_id, std::optional<int64_t> session_id, CountGrouping by) {
+absl::StatusOr<std::vector<CountRecord>> SqliteStore::CountFruits(int64_t orchard_id,
+                                                                  std::optional<int64_t> session_id,
+                                                                  CountGrouping by) {
   using Out = absl::StatusOr<std::vector<CountRecord>>;
   return WithReader<Out>([&](SqliteDb& db) -> Out {
     std::string group = "s.id";

@@ -145,9 +145,8 @@ absl::StatusOr<UploadRecord> SqliteStore::CompleteUpload(int64_t id, const BagRe
       [&](SqliteDb& db) -> absl::StatusOr<UploadRecord> {
         absl::Status s = InTransaction(db, [&]() -> absl::Status {
           ORCHARD_ASSIGN_OR_RETURN(
-              Statement ins,
-              db.Prepare("INSERT INTO bags (sha256, size_bytes, path, create_time) "
-                         "VALUES (?, ?, ?, ?) ON CONFLICT (sha256) DO NOTHING"));
+              Statement ins, db.Prepare("INSERT INTO bags (sha256, size_bytes, path, create_time) "
+                                        "VALUES (?, ?, ?, ?) ON CONFLICT (sha256) DO NOTHING"));
           ins.Bind(1, bag.sha256).Bind(2, bag.size_bytes).Bind(3, bag.path).Bind(4, NowMs());
           ORCHARD_RETURN_IF_ERROR(ins.Run());
           ORCHARD_ASSIGN_OR_RETURN(
@@ -278,7 +277,8 @@ absl::Status SqliteStore::DeleteSession(int64_t id) {
 
 absl::Status SqliteStore::SetSessionState(int64_t id, SessionState state) {
   return WithWriter<absl::Status>([&](SqliteDb& db) -> absl::Status {
-    ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare("UPDATE sessions SET state = ? WHERE id = ?"));
+    ORCHARD_ASSIGN_OR_RETURN(Statement st,
+                             db.Prepare("UPDATE sessions SET state = ? WHERE id = ?"));
     st.Bind(1, ToString(state)).Bind(2, id);
     return st.Run();
   });

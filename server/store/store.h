@@ -33,8 +33,9 @@ class Store {
   // Bags and uploads.
   virtual absl::StatusOr<std::optional<BagRecord>> FindBag(const std::string& sha256) = 0;
   virtual absl::StatusOr<UploadRecord> CreateUpload(const UploadRecord& u) = 0;
-  virtual absl::StatusOr<std::optional<UploadRecord>> FindOpenUpload(
-      int64_t orchard_id, const std::string& sha256, int64_t size_bytes) = 0;
+  virtual absl::StatusOr<std::optional<UploadRecord>> FindOpenUpload(int64_t orchard_id,
+                                                                     const std::string& sha256,
+                                                                     int64_t size_bytes) = 0;
   virtual absl::StatusOr<UploadRecord> GetUpload(int64_t id) = 0;
   virtual absl::Status SetUploadCommitted(int64_t id, int64_t committed_size) = 0;
   // Records the bag (once per content) and marks the upload complete.

@@ -51,7 +51,12 @@ void BM_StoreLocalizeResult(benchmark::State& state) {
   state.counters["rows"] = static_cast<double>(rows_per_iteration);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_StoreLocalizeResult)->Arg(100)->Arg(2000)->Arg(20000)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StoreLocalizeResult)
+    ->Arg(100)
+    ->Arg(2000)
+    ->Arg(20000)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace orchard::store

@@ -1,10 +1,10 @@
 #include "camera_renderer.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
-#include <tbb/parallel_for.h>
 
 #include "random.h"
 
@@ -69,10 +69,10 @@ CameraRenderer::CameraRenderer(const geometry::CameraModel& camera, const SimKno
 bool CameraRenderer::InsideCanopy(const Eigen::Vector3d& q) const {
   const int rows = static_cast<int>(knobs_.rows);
   const int per_row = static_cast<int>(knobs_.trees_per_row);
-  const int r = std::clamp(static_cast<int>(std::lround(q.y() / knobs_.row_spacing_m)), 0,
-                           rows - 1);
-  const int i = std::clamp(static_cast<int>(std::lround(q.x() / knobs_.tree_spacing_m)), 0,
-                           per_row - 1);
+  const int r =
+      std::clamp(static_cast<int>(std::lround(q.y() / knobs_.row_spacing_m)), 0, rows - 1);
+  const int i =
+      std::clamp(static_cast<int>(std::lround(q.x() / knobs_.tree_spacing_m)), 0, per_row - 1);
   const double profile = CanopyProfile(knobs_, q.z());
   if (profile <= 0.0) return false;
   for (int di = -1; di <= 1; ++di) {
@@ -99,8 +99,8 @@ double CameraRenderer::SunVisibility(const Eigen::Vector3d& point) const {
   const double optical_depth = 2.2 * world_.leaf_density * inside * kStep;
   const double dapple = 0.75 + 0.5 * ValueNoise(point.x() * 12.0 + point.z() * 7.0,
                                                 point.y() * 12.0 - point.z() * 5.0, 77);
-  const double transmitted = std::clamp(std::exp(-optical_depth) * (inside > 0 ? dapple : 1.0),
-                                        0.0, 1.0);
+  const double transmitted =
+      std::clamp(std::exp(-optical_depth) * (inside > 0 ? dapple : 1.0), 0.0, 1.0);
   return 1.0 - light_.shadow_strength * (1.0 - transmitted);
 }
 
@@ -164,18 +164,16 @@ Eigen::Vector3d CameraRenderer::Shade(const Hit& hit, const Eigen::Vector3d& poi
       albedo = {0.5, 0.5, 0.5};
   }
   const double visibility = point.z() < knobs_.canopy_top_m + 0.1 ? SunVisibility(point) : 1.0;
-  const double ambient = 0.32 * (0.6 + 0.4 * std::clamp(hit.normal.z() + 0.5, 0.0, 1.0)) *
-                         (0.55 + 0.45 * visibility);
+  const double ambient =
+      0.32 * (0.6 + 0.4 * std::clamp(hit.normal.z() + 0.5, 0.0, 1.0)) * (0.55 + 0.45 * visibility);
   const double grain = 1.0 + 0.06 * (HashUniform(pixel_key) - 0.5);
   return albedo * (ambient + 0.95 * lambert * visibility) * grain +
          Eigen::Vector3d::Constant(specular * visibility);
 }
 
-CameraFrame CameraRenderer::Render(const RayCaster& caster,
-                                   const geometry::Pose& world_from_camera,
+CameraFrame CameraRenderer::Render(const RayCaster& caster, const geometry::Pose& world_from_camera,
                                    const geometry::Pose& exposure_start,
-                                   const geometry::Pose& exposure_end,
-                                   uint64_t noise_key) const {
+                                   const geometry::Pose& exposure_end, uint64_t noise_key) const {
   const int w = camera_.width;
   const int h = camera_.height;
   CameraFrame frame;
@@ -225,8 +223,7 @@ CameraFrame CameraRenderer::Render(const RayCaster& caster,
           kernel.at<float>(ky, kx) += 1.0f;
         }
         kernel /= cv::sum(kernel)[0];
-        cv::filter2D(frame.rgb, frame.rgb, -1, kernel, cv::Point(-1, -1), 0,
-                     cv::BORDER_REPLICATE);
+        cv::filter2D(frame.rgb, frame.rgb, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
       }
     }
   }
@@ -234,8 +231,7 @@ CameraFrame CameraRenderer::Render(const RayCaster& caster,
   return frame;
 }
 
-void CameraRenderer::CountViews(const geometry::Pose& world_from_camera,
-                                CameraFrame& frame) const {
+void CameraRenderer::CountViews(const geometry::Pose& world_from_camera, CameraFrame& frame) const {
   const geometry::Pose camera_from_world = world_from_camera.inverse();
   const Eigen::Vector3d origin = world_from_camera.translation();
   const Eigen::Matrix3d rotation = world_from_camera.linear();

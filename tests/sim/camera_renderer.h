@@ -1,10 +1,9 @@
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include <Eigen/Core>
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "geometry/camera_model.h"
 #include "geometry/pose.h"
@@ -26,9 +25,9 @@ struct FruitView {
 };
 
 struct CameraFrame {
-  cv::Mat rgb;                 // CV_8UC3, RGB order
-  cv::Mat fruit_labels;        // CV_32S: fruit index of the first surface, -1 elsewhere
-  cv::Mat materials;           // CV_8U: Material of the first surface
+  cv::Mat rgb;                   // CV_8UC3, RGB order
+  cv::Mat fruit_labels;          // CV_32S: fruit index of the first surface, -1 elsewhere
+  cv::Mat materials;             // CV_8U: Material of the first surface
   std::vector<FruitView> views;  // fruits in view with full_px > 0, by fruit index
 };
 
@@ -46,8 +45,8 @@ class CameraRenderer {
   const geometry::CameraModel& camera() const { return camera_; }
 
  private:
-  Eigen::Vector3d Shade(const Hit& hit, const Eigen::Vector3d& point,
-                        const Eigen::Vector3d& ray, uint64_t pixel_key) const;
+  Eigen::Vector3d Shade(const Hit& hit, const Eigen::Vector3d& point, const Eigen::Vector3d& ray,
+                        uint64_t pixel_key) const;
   double SunVisibility(const Eigen::Vector3d& point) const;
   bool InsideCanopy(const Eigen::Vector3d& point) const;
   void CountViews(const geometry::Pose& world_from_camera, CameraFrame& frame) const;

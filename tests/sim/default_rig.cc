@@ -14,9 +14,9 @@ geometry::RigCalibration DefaultRig() {
   rig.camera.k2 = 0.0227;
   rig.camera.p1 = -0.0011;
   rig.camera.p2 = -0.0021;
-  rig.body_from_camera = geometry::MakePose(
-      {0.11506135, -0.04801469, -0.08219188},
-      Eigen::Quaterniond(-0.0005755, 0.7063663, -0.0005764, 0.707846));
+  rig.body_from_camera =
+      geometry::MakePose({0.11506135, -0.04801469, -0.08219188},
+                         Eigen::Quaterniond(-0.0005755, 0.7063663, -0.0005764, 0.707846));
   rig.body_from_lidar = geometry::Pose::Identity();
   return rig;
 }

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <vector>
-
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "random.h"
 
@@ -21,7 +20,8 @@ cv::Rect ViewBox(const FruitView& view, const cv::Size& size, int margin) {
   const double r = std::sqrt(std::max(view.full_px, view.visible_px) / M_PI) * 1.3 + margin + 2;
   const cv::Rect box(static_cast<int>(std::floor(view.center_px.x() - r)),
                      static_cast<int>(std::floor(view.center_px.y() - r)),
-                     static_cast<int>(std::ceil(2 * r)) + 1, static_cast<int>(std::ceil(2 * r)) + 1);
+                     static_cast<int>(std::ceil(2 * r)) + 1,
+                     static_cast<int>(std::ceil(2 * r)) + 1);
   return box & cv::Rect(0, 0, size.width, size.height);
 }
 
@@ -112,9 +112,10 @@ FruitMasks MakeFruitMasks(const CameraFrame& frame, const OrchardModel& model,
       }
       const double r = std::max(2.0, typical_radius_px * (0.6 + 0.8 * HashUniform(k + 1)));
       cv::Mat blob = cv::Mat::zeros(size, CV_8U);
-      cv::ellipse(blob, cv::Point(x, y),
-                  cv::Size(static_cast<int>(r), static_cast<int>(r * (0.7 + 0.5 * HashUniform(k + 2)))),
-                  360.0 * HashUniform(k + 3), 0, 360, cv::Scalar(255), cv::FILLED);
+      cv::ellipse(
+          blob, cv::Point(x, y),
+          cv::Size(static_cast<int>(r), static_cast<int>(r * (0.7 + 0.5 * HashUniform(k + 2)))),
+          360.0 * HashUniform(k + 3), 0, 360, cv::Scalar(255), cv::FILLED);
       Paint(blob, cv::Rect(0, 0, size.width, size.height), next++, out.labels);
       ++out.false_positives;
       break;

@@ -22,8 +22,7 @@ std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
 }  // namespace
 
 std::string GroundTruthJson(const std::string& scenario, uint64_t seed, const SimKnobs& knobs,
-                            const OrchardModel& model,
-                            const std::vector<SessionTruth>& sessions) {
+                            const OrchardModel& model, const std::vector<SessionTruth>& sessions) {
   std::string out = "{\n  \"scenario\": " + Quoted(scenario) +
                     ",\n  \"seed\": " + std::to_string(seed) + ",\n  \"knobs\": {";
   bool first = true;
@@ -34,8 +33,9 @@ std::string GroundTruthJson(const std::string& scenario, uint64_t seed, const Si
     out += buffer;
     first = false;
   }
-  out += "\n  },\n  \"frames\": {\"world\": \"x along the rows, y across, z up; metres\", "
-         "\"odom\": \"camera_init of /Odometry\"},\n  \"trees\": [";
+  out +=
+      "\n  },\n  \"frames\": {\"world\": \"x along the rows, y across, z up; metres\", "
+      "\"odom\": \"camera_init of /Odometry\"},\n  \"trees\": [";
   for (size_t i = 0; i < model.trees.size(); ++i) {
     const TreeSpec& tree = model.trees[i];
     out += (i ? ",\n    " : "\n    ");
@@ -59,8 +59,7 @@ std::string GroundTruthJson(const std::string& scenario, uint64_t seed, const Si
       out += "]";
     }
     out += "],\n      \"duration_s\": " + Fixed(session.duration_s, 3) +
-           ",\n      \"distance_m\": " + Fixed(session.distance_m, 3) +
-           ",\n      \"fruits\": [";
+           ",\n      \"distance_m\": " + Fixed(session.distance_m, 3) + ",\n      \"fruits\": [";
     for (size_t f = 0; f < session.fruits.size(); ++f) {
       const FruitTruth& truth = session.fruits[f];
       const FruitSpec& spec = model.fruits[truth.fruit];

@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/pose.h"
 #include "knobs.h"
@@ -13,7 +12,7 @@
 namespace orchard::sim {
 
 struct FruitTruth {
-  int fruit = 0;  // index into OrchardModel::fruits
+  int fruit = 0;                                       // index into OrchardModel::fruits
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world frame
   double diameter_m = 0.0;
   double red = 0.0;
@@ -35,8 +34,7 @@ struct SessionTruth {
 // ground_truth.json as ../shared/INTERFACES.md fixes it, with fixed float precision so the
 // same inputs give the same bytes.
 std::string GroundTruthJson(const std::string& scenario, uint64_t seed, const SimKnobs& knobs,
-                            const OrchardModel& model,
-                            const std::vector<SessionTruth>& sessions);
+                            const OrchardModel& model, const std::vector<SessionTruth>& sessions);
 
 // trees.csv for `orchard trees import`: tree_id,row,x,y,z in the first session's odometry frame.
 std::string TreesCsv(const OrchardModel& model, const geometry::Pose& world_from_odom0);

@@ -8,7 +8,8 @@
 
 namespace orchard::sim {
 
-#define KNOB(field, unit, text) {#field, unit, text, &SimKnobs::field}
+#define KNOB(field, unit, text) \
+  { #field, unit, text, &SimKnobs::field }
 
 const std::vector<KnobInfo>& KnobTable() {
   static const std::vector<KnobInfo> table = {
@@ -125,9 +126,9 @@ absl::Status SimKnobs::Validate() const {
   if (lane_distance_m < canopy_radius_m + 0.3) {
     return absl::InvalidArgumentError("lane_distance_m must clear the canopy by 0.3 m");
   }
-  for (const double fraction : {cluster_fraction, interior_fraction, drop_rate, appear_rate,
-                                mask_miss_rate, mask_false_positive_rate, mask_merge_rate,
-                                lidar_dropout, leaf_density_first}) {
+  for (const double fraction :
+       {cluster_fraction, interior_fraction, drop_rate, appear_rate, mask_miss_rate,
+        mask_false_positive_rate, mask_merge_rate, lidar_dropout, leaf_density_first}) {
     if (fraction < 0 || fraction > 1) {
       return absl::InvalidArgumentError("fractions must be within [0, 1]");
     }

@@ -1,9 +1,9 @@
 #include "lidar_scan.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <tbb/parallel_for.h>
 
 #include "random.h"
 
@@ -12,22 +12,28 @@ namespace {
 
 double Reflectivity(Material material) {
   switch (material) {
-    case Material::kGround: return 25;
-    case Material::kWood: return 30;
-    case Material::kPost: return 60;
-    case Material::kWire: return 90;
-    case Material::kLeaf: return 45;
-    case Material::kFruit: return 55;
-    default: return 0;
+    case Material::kGround:
+      return 25;
+    case Material::kWood:
+      return 30;
+    case Material::kPost:
+      return 60;
+    case Material::kWire:
+      return 90;
+    case Material::kLeaf:
+      return 45;
+    case Material::kFruit:
+      return 55;
+    default:
+      return 0;
   }
 }
 
 }  // namespace
 
-void SimulateScan(const RayCaster& caster, const OusterBeams& beams,
-                  const Trajectory& trajectory, const geometry::Pose& body_from_lidar,
-                  double start_time_s, const SimKnobs& knobs, uint64_t noise_key,
-                  LidarScan& scan) {
+void SimulateScan(const RayCaster& caster, const OusterBeams& beams, const Trajectory& trajectory,
+                  const geometry::Pose& body_from_lidar, double start_time_s, const SimKnobs& knobs,
+                  uint64_t noise_key, LidarScan& scan) {
   scan.start_time_s = start_time_s;
   scan.rows = beams.rows;
   scan.columns = beams.columns;
@@ -62,7 +68,8 @@ void SimulateScan(const RayCaster& caster, const OusterBeams& beams,
       const double reflectivity = Reflectivity(hit.material) * (0.85 + 0.3 * HashUniform(key + 2));
       p.reflectivity = static_cast<uint16_t>(std::min(255.0, reflectivity));
       const double signal = reflectivity * 400.0 * cos_incidence / std::max(0.25, range * range);
-      p.intensity = static_cast<float>(std::floor(std::min(65535.0, signal + 3.0 * HashUniform(key + 4))));
+      p.intensity =
+          static_cast<float>(std::floor(std::min(65535.0, signal + 3.0 * HashUniform(key + 4))));
     }
   });
 }

@@ -37,9 +37,8 @@ struct LidarScan {
 // Ray casts every beam from the sensor pose at its column's time (the walk moves the
 // sensor during the scan, so points carry motion distortion like the real sensor's).
 // `scan` is overwritten (its buffer is reused from call to call).
-void SimulateScan(const RayCaster& caster, const OusterBeams& beams,
-                  const Trajectory& trajectory, const geometry::Pose& body_from_lidar,
-                  double start_time_s, const SimKnobs& knobs, uint64_t noise_key,
-                  LidarScan& scan);
+void SimulateScan(const RayCaster& caster, const OusterBeams& beams, const Trajectory& trajectory,
+                  const geometry::Pose& body_from_lidar, double start_time_s, const SimKnobs& knobs,
+                  uint64_t noise_key, LidarScan& scan);
 
 }  // namespace orchard::sim

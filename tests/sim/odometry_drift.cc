@@ -9,8 +9,8 @@ namespace orchard::sim {
 OdometryDrift::OdometryDrift(const SimKnobs& knobs, int session, uint64_t seed) {
   Rng rng(HashKey(seed, 0x0d0, static_cast<uint64_t>(session)));
   fraction_ = knobs.odom_drift_percent / 100.0;
-  yaw_per_m_ = (rng.Bernoulli(0.5) ? 1.0 : -1.0) * knobs.odom_yaw_drift_deg_per_100m / 100.0 *
-               M_PI / 180.0;
+  yaw_per_m_ =
+      (rng.Bernoulli(0.5) ? 1.0 : -1.0) * knobs.odom_yaw_drift_deg_per_100m / 100.0 * M_PI / 180.0;
   heading0_ = rng.Uniform(0.0, 2.0 * M_PI);
   wander_phase_ = rng.Uniform(0.0, 2.0 * M_PI);
 }

@@ -31,32 +31,33 @@ Eigen::Vector3d CanopyPoint(const SimKnobs& knobs, const TreeSpec& tree, double 
 
 void AddTreeWood(const SimKnobs& knobs, const TreeSpec& tree, Rng& rng, OrchardModel& model) {
   const double top = knobs.canopy_top_m - 0.15;
-  const Eigen::Vector3d mid = tree.base + Eigen::Vector3d(rng.Normal(0, 0.02),
-                                                          rng.Normal(0, 0.02), 1.2);
+  const Eigen::Vector3d mid =
+      tree.base + Eigen::Vector3d(rng.Normal(0, 0.02), rng.Normal(0, 0.02), 1.2);
   model.cylinders.push_back({tree.base, mid, 0.05, Material::kWood});
-  model.cylinders.push_back({mid, tree.base + Eigen::Vector3d(rng.Normal(0, 0.03),
-                                                              rng.Normal(0, 0.03), top),
-                             0.03, Material::kWood});
+  model.cylinders.push_back(
+      {mid, tree.base + Eigen::Vector3d(rng.Normal(0, 0.03), rng.Normal(0, 0.03), top), 0.03,
+       Material::kWood});
   const int branches = 8;
   for (int i = 0; i < branches; ++i) {
-    const double z = knobs.canopy_base_m + 0.15 + (top - knobs.canopy_base_m - 0.4) *
-                                                      (i + rng.Uniform()) / branches;
+    const double z = knobs.canopy_base_m + 0.15 +
+                     (top - knobs.canopy_base_m - 0.4) * (i + rng.Uniform()) / branches;
     const double theta = rng.Uniform(0, 2 * M_PI);
-    const double length = rng.Uniform(0.5, 0.85) * tree.canopy_radius_m *
-                          CanopyProfile(knobs, z);
+    const double length = rng.Uniform(0.5, 0.85) * tree.canopy_radius_m * CanopyProfile(knobs, z);
     const double rise = rng.Uniform(0.1, 0.5);
     const Eigen::Vector3d start = tree.base + Eigen::Vector3d(0, 0, z);
-    const Eigen::Vector3d dir = Eigen::Vector3d(std::cos(theta), 0.75 * std::sin(theta), rise)
-                                    .normalized();
-    model.cylinders.push_back({start, start + length * dir, rng.Uniform(0.01, 0.018),
-                               Material::kWood});
+    const Eigen::Vector3d dir =
+        Eigen::Vector3d(std::cos(theta), 0.75 * std::sin(theta), rise).normalized();
+    model.cylinders.push_back(
+        {start, start + length * dir, rng.Uniform(0.01, 0.018), Material::kWood});
   }
 }
 
 void AddLeaves(const SimKnobs& knobs, const TreeSpec& tree, Rng& rng, OrchardModel& model) {
-  static const Eigen::Vector3f kGreens[] = {
-      {0.10f, 0.26f, 0.05f}, {0.16f, 0.33f, 0.07f}, {0.07f, 0.19f, 0.04f},
-      {0.21f, 0.36f, 0.09f}, {0.12f, 0.30f, 0.10f}};
+  static const Eigen::Vector3f kGreens[] = {{0.10f, 0.26f, 0.05f},
+                                            {0.16f, 0.33f, 0.07f},
+                                            {0.07f, 0.19f, 0.04f},
+                                            {0.21f, 0.36f, 0.09f},
+                                            {0.12f, 0.30f, 0.10f}};
   const int count = static_cast<int>(knobs.leaves_per_tree);
   for (int i = 0; i < count; ++i) {
     double z = 0.0;
@@ -83,8 +84,8 @@ FruitSpec NewFruit(const SimKnobs& knobs, int tree, Rng& rng) {
   FruitSpec fruit;
   fruit.tree = tree;
   fruit.final_diameter_m = FinalDiameter(knobs, rng);
-  fruit.growth_midpoint_doy = rng.Normal(knobs.growth_midpoint_doy,
-                                         knobs.growth_midpoint_sigma_days);
+  fruit.growth_midpoint_doy =
+      rng.Normal(knobs.growth_midpoint_doy, knobs.growth_midpoint_sigma_days);
   fruit.color_change_doy = rng.Normal(knobs.color_change_doy, knobs.color_change_sigma_days);
   fruit.red_max = rng.Uniform(0.55, 1.0);
   fruit.hue_shift = rng.Uniform(-1.0, 1.0);
@@ -104,8 +105,8 @@ bool Overlaps(const std::vector<FruitSpec>& fruits, size_t from, const FruitSpec
 
 // Fruits of one tree: single fruits and touching clusters of 2-4, near the canopy surface
 // or (interior_fraction) deep inside it.
-void AddFruits(const SimKnobs& knobs, int tree_index, const TreeSpec& tree, int born,
-               int count, Rng& rng, int& next_cluster, OrchardModel& model) {
+void AddFruits(const SimKnobs& knobs, int tree_index, const TreeSpec& tree, int born, int count,
+               Rng& rng, int& next_cluster, OrchardModel& model) {
   const size_t first = model.fruits.size();
   const double cluster_prob = knobs.cluster_fraction / (3.0 - 2.0 * knobs.cluster_fraction);
   const double z_lo = std::max(knobs.fruit_height_min_m, knobs.canopy_base_m + 0.05);
@@ -129,12 +130,11 @@ void AddFruits(const SimKnobs& knobs, int tree_index, const TreeSpec& tree, int 
     for (int member = 1; member < size && placed < count; ++member) {
       for (int retry = 0; retry < 20; ++retry) {
         FruitSpec f = NewFruit(knobs, tree_index, rng);
-        const FruitSpec& touch =
-            model.fruits[cluster_start + rng.UniformInt(0, member - 1)];
+        const FruitSpec& touch = model.fruits[cluster_start + rng.UniformInt(0, member - 1)];
         Eigen::Vector3d dir = RandomUnit(rng);
         dir.z() = -std::abs(dir.z()) * 0.7;
-        f.anchor = touch.anchor + 0.5 * (touch.final_diameter_m + f.final_diameter_m) *
-                                      dir.normalized();
+        f.anchor =
+            touch.anchor + 0.5 * (touch.final_diameter_m + f.final_diameter_m) * dir.normalized();
         f.interior = interior;
         f.cluster = cluster;
         f.born_session = born;
@@ -154,10 +154,10 @@ void AssignDrops(const SimKnobs& knobs, Rng& rng, OrchardModel& model) {
   const int sessions = static_cast<int>(model.dates.size());
   for (FruitSpec& fruit : model.fruits) {
     for (int k = std::max(1, fruit.born_session + 1); k < sessions; ++k) {
-      const double w = sessions <= 2 ? 1.0
-                                     : knobs.drop_early_factor +
-                                           (2.0 - 2.0 * knobs.drop_early_factor) * (k - 1) /
-                                               (sessions - 2);
+      const double w = sessions <= 2
+                           ? 1.0
+                           : knobs.drop_early_factor +
+                                 (2.0 - 2.0 * knobs.drop_early_factor) * (k - 1) / (sessions - 2);
       if (rng.Bernoulli(std::clamp(knobs.drop_rate * w, 0.0, 1.0))) {
         fruit.gone_session = k;
         break;
@@ -214,9 +214,8 @@ OrchardModel GenerateOrchard(const SimKnobs& knobs, uint64_t seed) {
   for (size_t t = 0; t < model.trees.size(); ++t) {
     AddTreeWood(knobs, model.trees[t], rng, model);
     AddLeaves(knobs, model.trees[t], rng, model);
-    const int count = std::max(
-        3, static_cast<int>(std::lround(rng.Normal(knobs.fruits_per_tree_mean,
-                                                   knobs.fruits_per_tree_sigma))));
+    const int count = std::max(3, static_cast<int>(std::lround(rng.Normal(
+                                      knobs.fruits_per_tree_mean, knobs.fruits_per_tree_sigma))));
     initial_counts.push_back(count);
     AddFruits(knobs, static_cast<int>(t), model.trees[t], 0, count, rng, next_cluster, model);
   }
@@ -246,16 +245,16 @@ OrchardModel GenerateOrchard(const SimKnobs& knobs, uint64_t seed) {
       }
       if (knobs.wires > 0) {
         for (const double z : {1.0, 1.8, 2.6}) {
-          model.cylinders.push_back({{xs.front(), y, z}, {xs.back(), y, z}, 0.003,
-                                     Material::kWire});
+          model.cylinders.push_back(
+              {{xs.front(), y, z}, {xs.back(), y, z}, 0.003, Material::kWire});
         }
       }
     }
   }
   model.bounds_min = Eigen::Vector3d(-0.5 * knobs.tree_spacing_m - 0.8, -1.0, 0.0);
-  model.bounds_max = Eigen::Vector3d((per_row - 0.5) * knobs.tree_spacing_m + 0.8,
-                                     (rows - 1) * knobs.row_spacing_m + 1.0,
-                                     knobs.canopy_top_m + 0.3);
+  model.bounds_max =
+      Eigen::Vector3d((per_row - 0.5) * knobs.tree_spacing_m + 0.8,
+                      (rows - 1) * knobs.row_spacing_m + 1.0, knobs.canopy_top_m + 0.3);
   return model;
 }
 

@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "knobs.h"
 
@@ -13,8 +12,8 @@ namespace orchard::sim {
 enum class Material : uint8_t { kNone, kGround, kWood, kPost, kWire, kLeaf, kFruit };
 
 struct TreeSpec {
-  std::string id;   // T01, T02, ... over all rows
-  std::string row;  // R1, R2, ...
+  std::string id;                                  // T01, T02, ... over all rows
+  std::string row;                                 // R1, R2, ...
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // trunk at the ground, world frame
   double canopy_radius_m = 0.5;                    // along the row; 0.75 of it across
 };

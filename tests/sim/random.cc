@@ -43,7 +43,8 @@ double HashNormal(uint64_t key) {
 
 double HashNormalFast(uint64_t key) {
   const uint64_t bits = SplitMix(key);
-  const double sum = static_cast<double>(bits & 0xffff) + static_cast<double>((bits >> 16) & 0xffff) +
+  const double sum = static_cast<double>(bits & 0xffff) +
+                     static_cast<double>((bits >> 16) & 0xffff) +
                      static_cast<double>((bits >> 32) & 0xffff) + static_cast<double>(bits >> 48);
   return (sum / 65536.0 - 2.0) * 1.7320508075688772;
 }

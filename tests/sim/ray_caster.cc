@@ -24,8 +24,8 @@ bool IntersectSphere(const Sphere& s, const Eigen::Vector3d& o, const Eigen::Vec
   return t > t_min;
 }
 
-bool IntersectDisc(const Disc& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                   double t_min, double& t) {
+bool IntersectDisc(const Disc& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                   double& t) {
   const double denom = s.normal.dot(d);
   if (std::abs(denom) < 1e-12) return false;
   t = s.normal.dot(s.center - o) / denom;
@@ -144,10 +144,10 @@ void RayCaster::ComputeEmptyDistance() {
 
 void RayCaster::Insert(uint32_t item, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                        bool count_only) {
-  const Eigen::Vector3i a = ((lo - min_) / cell_).array().floor().cast<int>().max(0).min(
-      (dims_.array() - 1));
-  const Eigen::Vector3i b = ((hi - min_) / cell_).array().floor().cast<int>().max(0).min(
-      (dims_.array() - 1));
+  const Eigen::Vector3i a =
+      ((lo - min_) / cell_).array().floor().cast<int>().max(0).min((dims_.array() - 1));
+  const Eigen::Vector3i b =
+      ((hi - min_) / cell_).array().floor().cast<int>().max(0).min((dims_.array() - 1));
   for (int z = a.z(); z <= b.z(); ++z) {
     for (int y = a.y(); y <= b.y(); ++y) {
       for (int x = a.x(); x <= b.x(); ++x) {
@@ -198,8 +198,8 @@ bool RayCaster::TestItem(uint32_t item, const Eigen::Vector3d& o, const Eigen::V
   }
 }
 
-Hit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                    double t_min, double t_max) const {
+Hit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
+                    double t_max) const {
   Hit best;
   best.t = t_max;
   // Ground plane z = 0, seen from above.
@@ -234,25 +234,25 @@ Hit RayCaster::Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direct
   for (int i = 0; i < 3; ++i) {
     inverse[i] = direction[i] != 0.0 ? 1.0 / direction[i] : 0.0;
     step[i] = direction[i] > 0.0 ? 1 : (direction[i] < 0.0 ? -1 : 0);
-    t_delta[i] = step[i] != 0 ? cell_ * std::abs(inverse[i])
-                              : std::numeric_limits<double>::infinity();
+    t_delta[i] =
+        step[i] != 0 ? cell_ * std::abs(inverse[i]) : std::numeric_limits<double>::infinity();
   }
   const double inverse_cell = 1.0 / cell_;
   const auto enter = [&](double t) {
     for (int i = 0; i < 3; ++i) {
       const double p = origin[i] + t * direction[i];
-      cell[i] = std::clamp(static_cast<int>(std::floor((p - min_[i]) * inverse_cell)), 0,
-                           dims_[i] - 1);
-      t_next[i] = step[i] == 0 ? std::numeric_limits<double>::infinity()
-                               : (min_[i] + (cell[i] + (step[i] > 0)) * cell_ - origin[i]) *
-                                     inverse[i];
+      cell[i] =
+          std::clamp(static_cast<int>(std::floor((p - min_[i]) * inverse_cell)), 0, dims_[i] - 1);
+      t_next[i] = step[i] == 0
+                      ? std::numeric_limits<double>::infinity()
+                      : (min_[i] + (cell[i] + (step[i] > 0)) * cell_ - origin[i]) * inverse[i];
     }
   };
   enter(t0);
   double t_here = t0;
   while (true) {
-    const size_t index = (static_cast<size_t>(cell.z()) * dims_.y() + cell.y()) * dims_.x() +
-                         cell.x();
+    const size_t index =
+        (static_cast<size_t>(cell.z()) * dims_.y() + cell.y()) * dims_.x() + cell.x();
     const int empty = empty_distance_[index];
     if (empty >= 2) {
       // Every cell within empty - 1 steps is empty: jump over them.

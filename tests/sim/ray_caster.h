@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "scene.h"
 
@@ -24,15 +23,13 @@ class RayCaster {
             const Eigen::Vector3d& bounds_max, double cell_m = 0.075);
 
   // `direction` must be unit; hits at t in (t_min, t_max].
-  Hit Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-           double t_min = 1e-6,
+  Hit Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min = 1e-6,
            double t_max = std::numeric_limits<double>::infinity()) const;
 
   const Scene& scene() const { return scene_; }
 
  private:
-  void Insert(uint32_t item, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-              bool count_only);
+  void Insert(uint32_t item, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool count_only);
   void ComputeEmptyDistance();
   bool TestItem(uint32_t item, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
                 Hit& best) const;

@@ -70,8 +70,7 @@ absl::StatusOr<SimKnobs> ScenarioKnobs(const std::string& name) {
     knobs.camera_rate_hz = 5;
     knobs.walk_speed_mps = 1.0;
   } else {
-    return absl::NotFoundError(absl::StrCat("unknown scenario ", name,
-                                            " (tiny, row, season)"));
+    return absl::NotFoundError(absl::StrCat("unknown scenario ", name, " (tiny, row, season)"));
   }
   return knobs;
 }

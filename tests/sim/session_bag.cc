@@ -1,7 +1,5 @@
 #include "session_bag.h"
 
-#include <cstring>
-
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -13,6 +11,8 @@
 #include <sensor_msgs/PointField.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
+
+#include <cstring>
 
 #include "absl/strings/str_cat.h"
 
@@ -98,15 +98,12 @@ void SessionBag::WriteScan(double time, const LidarScan& scan) {
   cloud.height = static_cast<uint32_t>(scan.rows);
   cloud.width = static_cast<uint32_t>(scan.columns);
   using sensor_msgs::PointField;
-  cloud.fields = {Field("x", 0, PointField::FLOAT32),
-                  Field("y", 4, PointField::FLOAT32),
-                  Field("z", 8, PointField::FLOAT32),
-                  Field("intensity", 16, PointField::FLOAT32),
-                  Field("t", 20, PointField::UINT32),
-                  Field("reflectivity", 24, PointField::UINT16),
-                  Field("ring", 26, PointField::UINT16),
-                  Field("ambient", 28, PointField::UINT16),
-                  Field("range", 32, PointField::UINT32)};
+  cloud.fields = {
+      Field("x", 0, PointField::FLOAT32),    Field("y", 4, PointField::FLOAT32),
+      Field("z", 8, PointField::FLOAT32),    Field("intensity", 16, PointField::FLOAT32),
+      Field("t", 20, PointField::UINT32),    Field("reflectivity", 24, PointField::UINT16),
+      Field("ring", 26, PointField::UINT16), Field("ambient", 28, PointField::UINT16),
+      Field("range", 32, PointField::UINT32)};
   cloud.is_bigendian = false;
   cloud.point_step = sizeof(OusterPoint);
   cloud.row_step = cloud.point_step * cloud.width;
@@ -152,8 +149,7 @@ void SessionBag::WriteImage(double time, const cv::Mat& rgb, bool bayer) {
     image.step = image.width * 3;
     image.data.resize(static_cast<size_t>(image.step) * image.height);
     for (int y = 0; y < rgb.rows; ++y) {
-      std::memcpy(image.data.data() + static_cast<size_t>(y) * image.step, rgb.ptr(y),
-                  image.step);
+      std::memcpy(image.data.data() + static_cast<size_t>(y) * image.step, rgb.ptr(y), image.step);
     }
   }
   bag_->write("/spinnaker/image_raw", Stamp(time), image);
@@ -182,8 +178,7 @@ void SessionBag::WriteMasks(double time, const cv::Mat& labels) {
   image.step = image.width * 2;
   image.data.resize(static_cast<size_t>(image.step) * image.height);
   for (int y = 0; y < labels.rows; ++y) {
-    std::memcpy(image.data.data() + static_cast<size_t>(y) * image.step, labels.ptr(y),
-                image.step);
+    std::memcpy(image.data.data() + static_cast<size_t>(y) * image.step, labels.ptr(y), image.step);
   }
   bag_->write("/fruit_masks", Stamp(time), image);
 }

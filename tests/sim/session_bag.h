@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <opencv2/core.hpp>
 
 #include "absl/status/status.h"
 #include "geometry/camera_model.h"

@@ -45,8 +45,7 @@ SessionWorld BuildSessionWorld(const OrchardModel& model, const SimKnobs& knobs,
     state.center = spec.anchor + knobs.jitter_m * jitter * (session > 0 ? 1.0 : 0.0) -
                    Eigen::Vector3d(0, 0, spec.sag_max_m * mass_ratio);
     if (state.present) {
-      world.scene.spheres.push_back({state.center, 0.5 * state.diameter_m,
-                                     static_cast<int>(i)});
+      world.scene.spheres.push_back({state.center, 0.5 * state.diameter_m, static_cast<int>(i)});
     }
   }
   for (size_t i = 0; i < model.leaves.size(); ++i) {
@@ -56,8 +55,7 @@ SessionWorld BuildSessionWorld(const OrchardModel& model, const SimKnobs& knobs,
   }
   for (const CylinderSpec& c : model.cylinders) {
     const Eigen::Vector3d axis = c.b - c.a;
-    world.scene.cylinders.push_back({c.a, axis.normalized(), axis.norm(), c.radius_m,
-                                     c.material});
+    world.scene.cylinders.push_back({c.a, axis.normalized(), axis.norm(), c.radius_m, c.material});
   }
   return world;
 }

@@ -1,8 +1,7 @@
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "knobs.h"
 #include "scenario.h"
@@ -61,8 +60,7 @@ int main(int argc, char** argv) {
   }
   uint64_t total = 0;
   for (size_t i = 0; i < summary->bags.size(); ++i) {
-    std::fprintf(stderr, "%s  %.1f MB\n", summary->bags[i].c_str(),
-                 summary->bag_bytes[i] / 1e6);
+    std::fprintf(stderr, "%s  %.1f MB\n", summary->bags[i].c_str(), summary->bag_bytes[i] / 1e6);
     total += summary->bag_bytes[i];
   }
   std::fprintf(stderr,

@@ -1,17 +1,17 @@
+#include <gtest/gtest.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/Image.h>
-#include <sensor_msgs/PointCloud2.h>
 
 #include "camera_renderer.h"
 #include "default_rig.h"
@@ -247,16 +247,16 @@ TEST(CameraRendererTest, GroundTruthProjectsOntoRenderedFruitCentres) {
   const geometry::RigCalibration rig = DefaultRig();
   const geometry::CameraModel camera = geometry::ScaledCamera(rig.camera, knobs.camera_scale);
   // The calibration file as the simulator writes it gives the same projection.
-  const absl::StatusOr<geometry::RigCalibration> published = geometry::ParseRigCalibration(
-      geometry::RigCalibrationToYaml({camera, rig.body_from_camera}));
+  const absl::StatusOr<geometry::RigCalibration> published =
+      geometry::ParseRigCalibration(geometry::RigCalibrationToYaml({camera, rig.body_from_camera}));
   ASSERT_TRUE(published.ok()) << published.status();
   const CameraRenderer renderer(camera, knobs, model, world, Lighting{});
   int checked = 0;
   for (const double t : {2.0, 4.0, 9.0}) {
     const geometry::Pose world_from_camera =
         trajectory.WorldFromBody(t) * published->body_from_camera;
-    const CameraFrame frame = renderer.Render(caster, world_from_camera, world_from_camera,
-                                              world_from_camera, 5);
+    const CameraFrame frame =
+        renderer.Render(caster, world_from_camera, world_from_camera, world_from_camera, 5);
     for (const FruitView& view : frame.views) {
       if (view.visible_px != view.full_px || view.full_px < 30) continue;
       Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -302,8 +302,8 @@ TEST(GrowthTest, DiameterFollowsTheSigmoidAndColourTurns) {
   fruit.growth_midpoint_doy = 182;
   fruit.color_change_doy = 205;
   fruit.red_max = 1.0;
-  EXPECT_NEAR(FruitDiameter(knobs, fruit, 182),
-              0.5 * (knobs.growth_start_diameter_m + 0.075), 1e-12);
+  EXPECT_NEAR(FruitDiameter(knobs, fruit, 182), 0.5 * (knobs.growth_start_diameter_m + 0.075),
+              1e-12);
   EXPECT_NEAR(FruitDiameter(knobs, fruit, DayOfYear("2024-06-12")), 0.025, 0.004);
   EXPECT_GT(FruitDiameter(knobs, fruit, DayOfYear("2024-08-13")), 0.065);
   EXPECT_LT(FruitRedness(knobs, fruit, 170), 0.05);
@@ -398,8 +398,8 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
       EXPECT_EQ(cloud->header.frame_id, "os_sensor");
       std::vector<std::string> names;
       for (const auto& field : cloud->fields) names.push_back(field.name);
-      EXPECT_EQ(names, (std::vector<std::string>{"x", "y", "z", "intensity", "t",
-                                                 "reflectivity", "ring", "ambient", "range"}));
+      EXPECT_EQ(names, (std::vector<std::string>{"x", "y", "z", "intensity", "t", "reflectivity",
+                                                 "ring", "ambient", "range"}));
     }
     if (m.getTopic() == "/spinnaker/image_raw") {
       const auto image = m.instantiate<sensor_msgs::Image>();

@@ -6,10 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <tuple>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 #include "camera_renderer.h"
@@ -72,14 +71,15 @@ geometry::Pose PublishedExtrinsic(const geometry::Pose& truth, const SimKnobs& k
 }
 
 std::string SensorMetadataJson(int columns, double rate_hz) {
-  std::string json = "{\"prod_line\": \"OS-0-128\", \"lidar_mode\": \"" +
-                     std::to_string(columns) + "x" + std::to_string(static_cast<int>(rate_hz)) +
+  std::string json = "{\"prod_line\": \"OS-0-128\", \"lidar_mode\": \"" + std::to_string(columns) +
+                     "x" + std::to_string(static_cast<int>(rate_hz)) +
                      "\", \"beam_altitude_angles\": [";
   for (int i = 0; i < 128; ++i) json += (i ? ", " : "") + absl::StrCat(BeamAltitudeDeg(i));
   json += "], \"beam_azimuth_angles\": [";
   for (int i = 0; i < 128; ++i) json += (i ? ", " : "") + absl::StrCat(BeamAzimuthDeg(i));
-  json += "], \"lidar_origin_to_beam_origin_mm\": 27.67, \"lidar_to_sensor_transform\": "
-          "[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1], \"simulated\": true}";
+  json +=
+      "], \"lidar_origin_to_beam_origin_mm\": 27.67, \"lidar_to_sensor_transform\": "
+      "[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1], \"simulated\": true}";
   return json;
 }
 
@@ -101,8 +101,7 @@ void WriteUpright(const std::string& stem, const cv::Mat& bgr) {
   cv::imwrite(stem + "_preview.png", preview, params);
 }
 
-void SaveFrame(const std::string& dir, int index, const CameraFrame& frame,
-               const cv::Mat& masks) {
+void SaveFrame(const std::string& dir, int index, const CameraFrame& frame, const cv::Mat& masks) {
   cv::Mat bgr;
   cv::cvtColor(frame.rgb, bgr, cv::COLOR_RGB2BGR);
   WriteUpright(absl::StrCat(dir, "/frame_", index), bgr);
@@ -144,8 +143,8 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
   published.body_from_camera = PublishedExtrinsic(rig.body_from_camera, knobs, seed);
   const geometry::CameraModel camera = published.camera;
   const OusterBeams beams = MakeOusterBeams(static_cast<int>(knobs.lidar_columns));
-  const double typical_radius_px = camera.fx * 0.5 * knobs.growth_final_diameter_m /
-                                   (knobs.lane_distance_m + 0.3);
+  const double typical_radius_px =
+      camera.fx * 0.5 * knobs.growth_final_diameter_m / (knobs.lane_distance_m + 0.3);
 
   SimSummary summary;
   std::vector<SessionTruth> truths;
@@ -194,12 +193,12 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
     for (int i = 0; (i + 0.5) / knobs.camera_rate_hz <= duration; ++i) {
       events.emplace_back((i + 0.5) / knobs.camera_rate_hz, Event::kImage, i);
     }
-    std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) {
-      return std::get<0>(a) < std::get<0>(b);
-    });
-    const int images_total = static_cast<int>(std::count_if(
-        events.begin(), events.end(),
-        [](const auto& e) { return std::get<1>(e) == Event::kImage; }));
+    std::stable_sort(events.begin(), events.end(),
+                     [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    const int images_total =
+        static_cast<int>(std::count_if(events.begin(), events.end(), [](const auto& e) {
+          return std::get<1>(e) == Event::kImage;
+        }));
     const std::vector<int> saved_frames = {images_total / 4, images_total / 2,
                                            3 * images_total / 4};
 
@@ -210,8 +209,8 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
     const uint64_t session_key = HashKey(seed, 0x5e5, static_cast<uint64_t>(s));
     for (const auto& [t, kind, i] : events) {
       const double stamp = t0 + t;
-      const uint64_t key = HashKey(session_key, static_cast<uint64_t>(kind),
-                                   static_cast<uint64_t>(i));
+      const uint64_t key =
+          HashKey(session_key, static_cast<uint64_t>(kind), static_cast<uint64_t>(i));
       switch (kind) {
         case Event::kImu:
           bag.WriteImu(stamp, imu.Sample(trajectory, t, key));
@@ -293,9 +292,9 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
   }
 
   const std::string& dir = options.out_dir;
-  if (absl::Status status = WriteText(dir + "/ground_truth.json",
-                                      GroundTruthJson(options.scenario, seed, knobs, model,
-                                                      truths));
+  if (absl::Status status =
+          WriteText(dir + "/ground_truth.json",
+                    GroundTruthJson(options.scenario, seed, knobs, model, truths));
       !status.ok()) {
     return status;
   }
@@ -308,8 +307,8 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
       !status.ok()) {
     return status;
   }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-                        .count();
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return summary;
 }
 

@@ -20,13 +20,11 @@ Trajectory::Trajectory(const SimKnobs& knobs, int session, uint64_t seed) {
   heading_offset_ = rng.Normal(0.0, knobs.heading_offset_deg) * M_PI / 180.0;
   for (double& phase : phase_) phase = rng.Uniform(0.0, 2.0 * M_PI);
 
-  const double d = std::max(knobs.canopy_radius_m + 0.3,
-                            knobs.lane_distance_m +
-                                rng.Uniform(-knobs.lane_distance_var_m,
-                                            knobs.lane_distance_var_m));
+  const double d = std::max(
+      knobs.canopy_radius_m + 0.3,
+      knobs.lane_distance_m + rng.Uniform(-knobs.lane_distance_var_m, knobs.lane_distance_var_m));
   const double x_start = -0.5 * knobs.tree_spacing_m - knobs.row_end_margin_m;
-  const double x_end =
-      (knobs.trees_per_row - 0.5) * knobs.tree_spacing_m + knobs.row_end_margin_m;
+  const double x_end = (knobs.trees_per_row - 0.5) * knobs.tree_spacing_m + knobs.row_end_margin_m;
   const double first_x = x_start + rng.Uniform(-knobs.start_offset_m, knobs.start_offset_m);
   const int rows = static_cast<int>(knobs.rows);
   double yaw = M_PI / 2.0;

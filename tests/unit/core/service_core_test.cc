@@ -171,8 +171,7 @@ TEST_F(ServiceCoreTest, TokensAuthenticateByHashedSecret) {
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(p->role, v1::ROLE_UPLOADER);
   EXPECT_EQ(p->orchard_scope, "farm");
-  EXPECT_EQ(core_->Authenticate("orch_wrong").status().code(),
-            absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(core_->Authenticate("orch_wrong").status().code(), absl::StatusCode::kUnauthenticated);
   EXPECT_EQ(core_->Authenticate("").status().code(), absl::StatusCode::kUnauthenticated);
   auto rows = store_->ListTokens();
   for (const auto& row : *rows) EXPECT_NE(row.hash, created->secret());
@@ -201,12 +200,14 @@ TEST_F(ServiceCoreTest, ListSessionsPaginates) {
   }
   EXPECT_EQ(ids, (std::vector<std::string>{"S1", "S2", "S3", "S4", "S5"}));
   r.set_orchard("");
-  r.set_page_token(core_->ListSessions(admin_, [] {
-                            v1::ListSessionsRequest x;
-                            x.set_orchard("farm");
-                            x.set_page_size(2);
-                            return x;
-                          }())
+  r.set_page_token(core_
+                       ->ListSessions(admin_,
+                                      [] {
+                                        v1::ListSessionsRequest x;
+                                        x.set_orchard("farm");
+                                        x.set_page_size(2);
+                                        return x;
+                                      }())
                        ->next_page_token());
   EXPECT_EQ(core_->ListSessions(admin_, r).status().code(), absl::StatusCode::kInvalidArgument);
 }

@@ -23,9 +23,9 @@ TEST(MigrateTest, AppliesEmbeddedMigrationsAndSetsUserVersion) {
   EXPECT_EQ(*v, EmbeddedMigrations().back().version);
   EXPECT_EQ(*SchemaVersion(*db), *v);
   std::vector<std::string> tables = Tables(*db);
-  for (const char* t : {"orchards", "trees", "sessions", "bags", "uploads", "jobs", "fruits",
-                        "observations", "fruit_sizes", "identities", "identity_members",
-                        "identity_links", "tokens"}) {
+  for (const char* t :
+       {"orchards", "trees", "sessions", "bags", "uploads", "jobs", "fruits", "observations",
+        "fruit_sizes", "identities", "identity_members", "identity_links", "tokens"}) {
     EXPECT_NE(std::find(tables.begin(), tables.end(), t), tables.end()) << t;
   }
 }

@@ -159,7 +159,8 @@ TEST_F(SqliteStoreTest, LocalizeResultReplacesEarlierResult) {
   LocalizeResult r;
   r.job_id = job.id;
   r.session_id = session.id;
-  r.topics = {{session.bags[0].id, "/a", "t", 3, 1.0, 2.0}, {session.bags[0].id, "/b", "t", 4, {}, {}}};
+  r.topics = {{session.bags[0].id, "/a", "t", 3, 1.0, 2.0},
+              {session.bags[0].id, "/b", "t", 4, {}, {}}};
   FruitRecord f;
   f.x = 1;
   f.diameter_m = 0.07;
