@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -78,6 +79,18 @@ absl::Status SqliteError(sqlite3* db, int rc, absl::string_view what);
 
 // " AND column IN (?,?,...)" for n values; "" when n is 0 (no filter).
 std::string InFilter(absl::string_view column, size_t n);
+
+// Steps `st` to the end, collecting read(st) for every row.
+template <typename Read>
+auto CollectRows(Statement& st, Read read) -> absl::StatusOr<std::vector<decltype(read(st))>> {
+  std::vector<decltype(read(st))> out;
+  while (true) {
+    absl::StatusOr<bool> row = st.Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return out;
+    out.push_back(read(st));
+  }
+}
 
 // Runs fn inside BEGIN IMMEDIATE ... COMMIT, rolling back when fn fails.
 template <typename Fn>

@@ -101,13 +101,7 @@ absl::StatusOr<std::vector<OrchardRecord>> SqliteStore::ListOrchards(
     st.Bind(i++, page.after_id);
     for (const std::string& s : scope) st.Bind(i++, s);
     st.Bind(i, page.limit);
-    std::vector<OrchardRecord> out;
-    while (true) {
-      ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
-      if (!row) break;
-      out.push_back(ReadOrchardRow(st));
-    }
-    return out;
+    return CollectRows(st, ReadOrchardRow);
   });
 }
 
@@ -145,13 +139,7 @@ absl::StatusOr<std::vector<TokenRecord>> SqliteStore::ListTokens() {
     ORCHARD_ASSIGN_OR_RETURN(
         Statement st,
         db.Prepare("SELECT id, name, hash, role, orchard, create_time FROM tokens ORDER BY id"));
-    std::vector<TokenRecord> out;
-    while (true) {
-      ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
-      if (!row) break;
-      out.push_back(ReadTokenRow(st));
-    }
-    return out;
+    return CollectRows(st, ReadTokenRow);
   });
 }
 

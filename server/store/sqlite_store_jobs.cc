@@ -77,13 +77,7 @@ absl::StatusOr<std::vector<JobRecord>> SqliteStore::ListJobs(const JobFilter& f,
     if (f.state) st.Bind(i++, ToString(*f.state));
     for (const std::string& s : f.orchard_scope) st.Bind(i++, s);
     st.Bind(i, page.limit);
-    std::vector<JobRecord> out;
-    while (true) {
-      ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
-      if (!row) break;
-      out.push_back(ReadJobRow(st));
-    }
-    return out;
+    return CollectRows(st, ReadJobRow);
   });
 }
 
