@@ -22,6 +22,8 @@
 #include "server/api/rest_server.h"
 #include "server/api/service_core.h"
 #include "server/bag/sensor_profile.h"
+#include "server/bag/sensor_profile_file.h"
+#include "geometry/rig_calibration.h"
 #include "server/jobs/job_queue.h"
 #include "server/jobs/localize_job.h"
 #include "server/server_config.h"
@@ -101,9 +103,17 @@ int Run(const ServerConfig& config, const char* argv0) {
   qopts.workers = config.workers;
   qopts.stage_delay_ms = config.job_stage_delay_ms;
   jobs::JobQueue queue(store->get(), &*blobs, qopts);
-  bag::SensorProfile profile = bag::SensorProfile::OrchardRig();
+  jobs::LocalizeJobConfig localize;
+  if (!config.calibration.empty()) {
+    auto profile = bag::LoadSensorProfile(config.calibration);
+    if (!profile.ok()) return Fail(profile.status());
+    auto rig = geometry::LoadRigCalibration(config.calibration);
+    if (!rig.ok()) return Fail(rig.status());
+    localize.profile = *profile;
+    localize.calibration = *rig;
+  }
   queue.Register(store::JobKind::kLocalize,
-                 [profile](jobs::JobContext& ctx) { return jobs::RunLocalizeJob(ctx, profile); });
+                 [localize](jobs::JobContext& ctx) { return jobs::RunLocalizeJob(ctx, localize); });
 
   api::ServiceLimits limits;
   limits.max_upload_bytes = config.max_upload_bytes;
@@ -196,6 +206,8 @@ int main(int argc, char** argv) {
   app.add_option("--tls-key", c.tls_key, "PEM private key for --tls-cert");
   app.add_option("--web-root", c.web_root, "dashboard files (default: the built-in copy)");
   app.add_option("--log-level", c.log_level, "trace|debug|info|warn|error")->capture_default_str();
+  app.add_option("--calibration", c.calibration,
+                 "rig calibration (rig.yaml format) for bags without camera_info or /tf_static");
   app.add_option("--job-stage-delay-ms", c.job_stage_delay_ms,
                  "testing aid: sleep this long at every job stage boundary")
       ->capture_default_str();

@@ -21,6 +21,9 @@ struct ServerConfig {
   std::string web_root;
   std::string log_level = "info";
   int job_stage_delay_ms = 0;
+  // Rig calibration (rig.yaml format): topics, intrinsics, extrinsic, time offset for bags that
+  // do not carry them.
+  std::string calibration;
 
   absl::Status Validate() const;
 };

@@ -4,6 +4,14 @@ find_package(OpenSSL REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
+# The tree layout CSV parser of `orchard trees import` and the --param parser
+# of `orchard upload` (unit-tested on their own).
+add_library(orchard_cli_input STATIC tree_csv.cc job_params.cc)
+target_include_directories(orchard_cli_input PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(orchard_cli_input PUBLIC absl::status absl::statusor absl::strings
+  nlohmann_json::nlohmann_json)
+orchard_warnings(orchard_cli_input)
+
 # Streamed SHA-256 of a file (also used by the integration tests).
 add_library(orchard_sha256 STATIC sha256_file.cc)
 target_include_directories(orchard_sha256 PUBLIC ${PROJECT_SOURCE_DIR})
@@ -30,12 +38,14 @@ add_executable(orchard
   inspect_command.cc
   jobs_command.cc
   orchards_command.cc
+  segment_command.cc
   sessions_command.cc
   tokens_command.cc
+  trees_command.cc
   upload_command.cc)
 target_include_directories(orchard PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(orchard PRIVATE
-  orchard_sha256 orchard_proto orchard_bag orchard_metrics
+  orchard_sha256 orchard_cli_input orchard_proto orchard_bag orchard_metrics orchard_segmentation
   gRPC::grpc++ protobuf::libprotobuf nlohmann_json::nlohmann_json CLI11::CLI11)
 orchard_warnings(orchard)
 

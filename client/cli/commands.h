@@ -22,5 +22,7 @@ void AddExportCommand(CLI::App& app, const GlobalOptions& global, CommandAction&
 void AddInspectCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void AddEvalCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void AddTokensCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void AddSegmentCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void AddTreesCommand(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 
 }  // namespace orchard::cli

@@ -65,6 +65,7 @@ nlohmann::json JobToJson(const v1::Job& job) {
                   {"message", job.error().message()}};
   }
   if (job.has_result()) j["result"] = ProtoToJson(job.result());
+  j["parameters"] = job.has_parameters() ? ProtoToJson(job.parameters()) : nlohmann::json::object();
   return j;
 }
 
@@ -97,6 +98,9 @@ std::string JobDetailText(const v1::Job& job) {
   if (job.error().code() != 0 || !job.error().message().empty()) {
     out << "error:      " << job.error().message() << " (" << StatusCodeName(job.error().code())
         << ")\n";
+  }
+  if (job.has_parameters() && job.parameters().fields_size() > 0) {
+    out << "parameters: " << ProtoToJson(job.parameters()).dump() << "\n";
   }
   out << "attempts:   " << job.attempts() << "\n"
       << "created:    " << FormatTimestamp(job.create_time()) << "\n"

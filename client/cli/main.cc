@@ -42,6 +42,8 @@ int Run(int argc, char** argv) {
   AddInspectCommand(app, global, action);
   AddEvalCommand(app, global, action);
   AddTokensCommand(app, global, action);
+  AddSegmentCommand(app, global, action);
+  AddTreesCommand(app, global, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

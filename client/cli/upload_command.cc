@@ -1,4 +1,5 @@
 // orchard upload BAG... --orchard NAME --date YYYY-MM-DD [--row R] [--wait]
+//                [--param key=value]... [--params-file FILE.json]
 #include <iostream>
 #include <memory>
 #include <string>
@@ -9,9 +10,11 @@
 #include "client/cli/commands.h"
 #include "client/cli/date.h"
 #include "client/cli/job_format.h"
+#include "client/cli/job_params.h"
 #include "client/cli/job_watch.h"
 #include "client/cli/output.h"
 #include "client/cli/progress_bar.h"
+#include "google/protobuf/util/json_util.h"
 #include "orchard/v1/orchard.grpc.pb.h"
 #include "orchard/v1/session.grpc.pb.h"
 
@@ -26,7 +29,25 @@ struct UploadArgs {
   std::string date;
   std::string row;
   bool wait = false;
+  std::vector<std::string> params;
+  std::string params_file;
 };
+
+// --params-file and --param as the request's parameters (left unset when none).
+void SetParameters(const UploadArgs& args, v1::CreateSessionRequest* request) {
+  nlohmann::json params;
+  const absl::Status built = BuildJobParameters(args.params, args.params_file, &params);
+  if (!built.ok()) {
+    if (absl::IsNotFound(built)) throw CliError(std::string(built.message()), "NOT_FOUND");
+    throw UsageError(std::string(built.message()));
+  }
+  if (params.empty()) return;
+  const auto status =
+      google::protobuf::util::JsonStringToMessage(params.dump(), request->mutable_parameters());
+  if (!status.ok()) {
+    throw UsageError("job parameters: " + std::string(status.message()));
+  }
+}
 
 // `upload` creates the orchard when it does not exist yet. A token that may
 // not create orchards can still upload into an existing one, so only
@@ -49,12 +70,13 @@ int RunUpload(const GlobalOptions& global, const UploadArgs& args) {
   if (!IsValidDate(args.date)) {
     throw UsageError("--date must be a calendar date YYYY-MM-DD, got '" + args.date + "'");
   }
+  v1::CreateSessionRequest request;
+  SetParameters(args, &request);  // checked before anything is uploaded
   ClientContext context(global);
   EnsureOrchard(context, args.orchard);
 
   ProgressBar progress(std::cerr, StderrIsTerminal());
   BagUploader uploader(context, args.orchard, &progress);
-  v1::CreateSessionRequest request;
   request.set_orchard(args.orchard);
   request.set_date(args.date);
   request.set_row(args.row);
@@ -109,6 +131,13 @@ void AddUploadCommand(CLI::App& app, const GlobalOptions& global, CommandAction&
   cmd->add_option("--date", args->date, "session date YYYY-MM-DD")->required();
   cmd->add_option("--row", args->row, "orchard row or block of the session");
   cmd->add_flag("--wait", args->wait, "follow the session's job to its end");
+  cmd->add_option("--param", args->params,
+                  "localization option key=value for this session's job (repeatable; the value "
+                  "is JSON when it parses, e.g. false or 0.2, else a string)")
+      ->allow_extra_args(false);  // one key=value per --param; a bag after it stays a bag
+  cmd->add_option("--params-file", args->params_file,
+                  "JSON object of localization options (--param entries override it)")
+      ->check(CLI::ExistingFile);
   cmd->callback(
       [&action, &global, args] { action = [&global, args] { return RunUpload(global, *args); }; });
 }

@@ -10,7 +10,9 @@ add_library(orchard_api_core STATIC
   admin_token.cc
   service_core.cc
   service_core_uploads.cc
-  service_core_jobs.cc)
+  service_core_jobs.cc
+  service_core_trees.cc
+  job_parameters.cc)
 target_include_directories(orchard_api_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(orchard_api_core PUBLIC orchard_proto orchard_store orchard_jobs
   orchard_base OpenSSL::Crypto spdlog::spdlog)

@@ -100,6 +100,9 @@ v1::Job ToProto(const store::JobRecord& j) {
   SetTime(j.end_time_ms, out.mutable_end_time());
   out.set_attempts(j.attempts);
   out.set_cancel_requested(j.cancel_requested);
+  if (!j.params_json.empty() && j.params_json != "{}") {
+    (void)google::protobuf::util::JsonStringToMessage(j.params_json, out.mutable_parameters());
+  }
   return out;
 }
 
@@ -125,6 +128,24 @@ v1::Token ToProto(const store::TokenRecord& t) {
   out.set_role(ToProto(t.role));
   out.set_orchard(t.orchard);
   SetTime(t.create_time_ms, out.mutable_create_time());
+  return out;
+}
+
+v1::Tree ToProto(const store::TreeRecord& t) {
+  v1::Tree out;
+  out.set_id(t.name);
+  out.set_row(t.row);
+  if (t.x && t.y) {
+    out.add_position(*t.x);
+    out.add_position(*t.y);
+    if (t.z) out.add_position(*t.z);
+  }
+  if (t.lat && t.lon) {
+    out.set_lat(*t.lat);
+    out.set_lon(*t.lon);
+    out.set_has_latlon(true);
+  }
+  out.set_source(t.source);
   return out;
 }
 

@@ -18,6 +18,7 @@ v1::Session ToProto(const store::SessionRecord& s);
 v1::Job ToProto(const store::JobRecord& j);
 v1::Fruit ToProto(const store::FruitRecord& f);
 v1::Token ToProto(const store::TokenRecord& t);
+v1::Tree ToProto(const store::TreeRecord& t);
 v1::SessionState ToProto(store::SessionState s);
 v1::JobState ToProto(store::JobState s);
 v1::JobKind ToProto(store::JobKind k);

@@ -82,6 +82,8 @@ class OrchardServiceImpl final : public v1::OrchardService::Service {
   ORCHARD_UNARY(OrchardService, CreateOrchard)
   ORCHARD_UNARY(OrchardService, GetOrchard)
   ORCHARD_UNARY(OrchardService, ListOrchards)
+  ORCHARD_UNARY(OrchardService, ImportTrees)
+  ORCHARD_UNARY(OrchardService, ListTrees)
 
  private:
   Frontend fe_;

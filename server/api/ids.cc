@@ -76,6 +76,18 @@ absl::Status ValidateRowName(absl::string_view row) {
   return absl::OkStatus();
 }
 
+absl::Status ValidateTreeId(absl::string_view id) {
+  if (id.empty()) return absl::InvalidArgumentError("tree id is required");
+  if (id.size() > 64) return absl::InvalidArgumentError("tree id is longer than 64");
+  for (char c : id) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("tree id '", id, "' may only hold letters, digits, '.', '_' and '-'"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::Status ValidateFileName(absl::string_view file_name) {
   if (file_name.empty()) return absl::InvalidArgumentError("file_name is required");
   if (file_name.size() > 255) return absl::InvalidArgumentError("file_name is longer than 255");

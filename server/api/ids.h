@@ -20,6 +20,8 @@ absl::StatusOr<int64_t> ParseUploadName(absl::string_view name);
 absl::Status ValidateOrchardName(absl::string_view name);
 absl::Status ValidateDate(absl::string_view date);
 absl::Status ValidateRowName(absl::string_view row);
+// A tree id: 1-64 characters of [A-Za-z0-9._-].
+absl::Status ValidateTreeId(absl::string_view id);
 absl::Status ValidateFileName(absl::string_view file_name);
 
 }  // namespace orchard::api

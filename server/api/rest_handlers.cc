@@ -257,6 +257,10 @@ absl::StatusOr<RestReply> HandleRoute(const RestCall& call) {
       return Unary(call, &ServiceCore::CreateOrchard);
     case RouteId::kGetOrchard:
       return Unary(call, &ServiceCore::GetOrchard);
+    case RouteId::kImportTrees:
+      return Unary(call, &ServiceCore::ImportTrees);
+    case RouteId::kListTrees:
+      return Unary(call, &ServiceCore::ListTrees);
     case RouteId::kCreateUpload:
       return CreateUpload(call);
     case RouteId::kGetUploadOffset:

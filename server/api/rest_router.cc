@@ -57,6 +57,13 @@ std::vector<Route> BuildV1Routes() {
   add(RouteId::kGetOrchard, "GetOrchard", "GET", "/v1/orchards/{name}",
       v1::GetOrchardRequest::descriptor(), v1::GetOrchardResponse::descriptor(), none,
       "Gets one orchard.");
+  add(RouteId::kImportTrees, "ImportTrees", "POST", "/v1/orchards/{orchard}/trees:import",
+      v1::ImportTreesRequest::descriptor(), v1::ImportTreesResponse::descriptor(), json,
+      "Imports a tree layout (creates the orchard if missing); replace=true makes it the "
+      "whole imported layout.");
+  add(RouteId::kListTrees, "ListTrees", "GET", "/v1/orchards/{orchard}/trees",
+      v1::ListTreesRequest::descriptor(), v1::ListTreesResponse::descriptor(), none,
+      "The orchard's trees (imported and detected).");
 
   {
     Route& route =

@@ -42,6 +42,8 @@ enum class RouteId {
   kListOrchards,
   kCreateOrchard,
   kGetOrchard,
+  kImportTrees,
+  kListTrees,
   kCreateUpload,
   kGetUploadOffset,
   kGetUpload,

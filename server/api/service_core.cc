@@ -7,6 +7,7 @@
 #include "server/api/auth.h"
 #include "server/api/convert.h"
 #include "server/api/ids.h"
+#include "server/api/job_parameters.h"
 #include "server/api/page_token.h"
 #include "server/jobs/job_queue.h"
 #include "server/store/blob_store.h"
@@ -84,6 +85,10 @@ absl::StatusOr<v1::CreateSessionResponse> ServiceCore::CreateSession(
   if (r.uploads().empty()) {
     return absl::InvalidArgumentError("a session needs at least one finished upload");
   }
+  std::string params_json = "{}";
+  if (r.has_parameters()) {
+    ORCHARD_ASSIGN_OR_RETURN(params_json, JobParametersToJson(r.parameters()));
+  }
   ORCHARD_ASSIGN_OR_RETURN(store::OrchardRecord orchard, store_->GetOrchard(r.orchard()));
   std::vector<std::pair<int64_t, std::string>> bags;
   for (const std::string& name : r.uploads()) {
@@ -100,8 +105,8 @@ absl::StatusOr<v1::CreateSessionResponse> ServiceCore::CreateSession(
     }
     bags.emplace_back(*u.bag_id, u.file_name);
   }
-  ORCHARD_ASSIGN_OR_RETURN(auto created,
-                           store_->CreateSessionWithJob(orchard.id, r.date(), r.row(), bags, "{}"));
+  ORCHARD_ASSIGN_OR_RETURN(
+      auto created, store_->CreateSessionWithJob(orchard.id, r.date(), r.row(), bags, params_json));
   queue_->Notify();
   v1::CreateSessionResponse out;
   *out.mutable_session() = ToProto(created.first);

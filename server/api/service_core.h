@@ -52,6 +52,12 @@ class ServiceCore {
   absl::StatusOr<v1::ListOrchardsResponse> ListOrchards(const Principal& p,
                                                         const v1::ListOrchardsRequest& r);
 
+  // Creates the orchard when it does not exist yet (uploader role).
+  absl::StatusOr<v1::ImportTreesResponse> ImportTrees(const Principal& p,
+                                                      const v1::ImportTreesRequest& r);
+  absl::StatusOr<v1::ListTreesResponse> ListTrees(const Principal& p,
+                                                  const v1::ListTreesRequest& r);
+
   absl::StatusOr<v1::CreateUploadResponse> CreateUpload(const Principal& p,
                                                         const v1::CreateUploadRequest& r);
   // One chunk of an upload; the gRPC Write stream and the REST PATCH both call it.

@@ -9,15 +9,26 @@ add_library(orchard_bag STATIC
   bag_file_layout.cc
   bag_json.cc
   bag_summary.cc
+  calibration_messages.cc
+  frame_pairing.cc
+  frame_source.cc
+  image_decoder.cc
   inspect_report.cc
+  navigation_messages.cc
   pipeline_input.cc
+  point_cloud_decoder.cc
   sensor_profile.cc
   sensor_profile_file.cc
+  session_topics.cc
   simple_yaml.cc
+  stamp_order.cc
 )
 target_include_directories(orchard_bag PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(orchard_bag SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# frame_source.h hands out OpenCV / Eigen types (fusion/sensor_data.h); the
+# decoders' headers take ROS message types and are for server/bag and its tests.
 target_link_libraries(orchard_bag
   PUBLIC absl::status absl::statusor absl::strings absl::str_format
-         nlohmann_json::nlohmann_json
+         nlohmann_json::nlohmann_json orchard_geometry ${OpenCV_LIBS}
   PRIVATE Rosbag::storage)
 orchard_warnings(orchard_bag)

@@ -52,6 +52,17 @@ absl::Status JobContext::BeginStage(const std::string& stage, double fraction,
   return absl::OkStatus();
 }
 
+absl::Status JobContext::CheckPoint() {
+  if (stopping_->load()) {
+    return absl::UnavailableError("server is shutting down; the job is re-queued");
+  }
+  absl::StatusOr<store::JobRecord> now = store_->GetJob(job_.id);
+  if (now.ok() && now->cancel_requested) {
+    return absl::CancelledError(absl::StrCat("cancelled during stage '", stage_, "'"));
+  }
+  return store_->RenewLease(job_.id, owner_, store::NowMs() + lease_ms_);
+}
+
 void JobContext::Progress(double fraction, const std::string& message) {
   store_->SetJobProgress(job_.id, stage_, fraction, message).IgnoreError();
   if (on_change_) on_change_();

@@ -30,6 +30,8 @@ class JobContext {
   absl::Status BeginStage(const std::string& stage, double fraction, const std::string& message);
   // Progress inside the current stage (no cancellation check).
   void Progress(double fraction, const std::string& message);
+  // Inside a long stage: Cancelled / Unavailable as BeginStage, and renews the lease.
+  absl::Status CheckPoint();
   // Closes the current stage's timing; the job's stage seconds so far.
   std::vector<std::pair<std::string, double>> FinishStages();
 

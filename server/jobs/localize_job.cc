@@ -5,8 +5,14 @@
 #include "absl/strings/str_replace.h"
 #include "common/base/status_macros.h"
 #include "nlohmann/json.hpp"
+#include "spdlog/spdlog.h"
 #include "server/bag/bag_assessment.h"
 #include "server/bag/bag_summary.h"
+#include "server/bag/frame_source.h"
+#include "localize/localizer.h"
+#include "localize/options_table.h"
+#include "server/jobs/localize_sink.h"
+#include "absl/strings/str_format.h"
 
 namespace orchard::jobs {
 namespace {
@@ -57,51 +63,219 @@ absl::StatusOr<InspectedBag> Inspect(const store::BagRecord& record, store::Blob
   return InspectedBag{record, std::move(*summary), std::move(assessment)};
 }
 
+// The orchard's imported layout; in the session's own frame when no earlier session exists.
+absl::StatusOr<localize::TreeLayout> LoadLayout(store::Store& st, const store::SessionRecord& s,
+                                                std::vector<std::string>* warnings) {
+  localize::TreeLayout layout;
+  ORCHARD_ASSIGN_OR_RETURN(std::vector<store::TreeRecord> trees, st.ListTrees(s.orchard_id));
+  int latlon_only = 0;
+  for (const store::TreeRecord& t : trees) {
+    if (t.source != "imported") continue;
+    if (!t.x || !t.y) {
+      ++latlon_only;
+      continue;
+    }
+    layout.trees.push_back(
+        {t.name, t.row, Eigen::Vector3d(*t.x, *t.y, t.z.value_or(0.0))});
+  }
+  if (latlon_only > 0) {
+    warnings->push_back(absl::StrCat(latlon_only,
+                                     " imported trees have only lat/lon and are not used (lat/lon "
+                                     "layouts are not mapped to the session frame yet)"));
+  }
+  store::PageSpec page;
+  page.limit = 100000;
+  ORCHARD_ASSIGN_OR_RETURN(std::vector<store::SessionRecord> sessions,
+                           st.ListSessions(s.orchard_id, {}, page));
+  for (const store::SessionRecord& other : sessions) {
+    if (other.id != s.id && (other.date < s.date || (other.date == s.date && other.id < s.id))) {
+      layout.in_session_frame = false;
+    }
+  }
+  return layout;
+}
+
+nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
+  return {{"report", s.BriefReport()},
+          {"frames_received", s.frames_received},
+          {"frames_processed", s.frames_processed},
+          {"frames_skipped", s.frames_skipped},
+          {"scans_received", s.scans_received},
+          {"scans_used", s.scans_used},
+          {"detections", s.detections},
+          {"detections_with_points", s.detections_with_points},
+          {"tracks", s.tracks},
+          {"tracks_merged_by_reid", s.tracks_merged_by_reid},
+          {"tracks_dropped_by_count_rule", s.tracks_dropped_by_count_rule},
+          {"fruits", s.fruits},
+          {"fruits_sized", s.fruits_sized},
+          {"fruits_with_tree", s.fruits_with_tree},
+          {"trunks_detected", s.trunks_detected},
+          {"tree_source", s.tree_source},
+          {"refinement",
+           {{"report", s.refinement_report},
+            {"usable", s.refinement_converged},
+            {"initial_cost", s.refinement_initial_cost},
+            {"final_cost", s.refinement_final_cost}}},
+          {"warnings", s.warnings}};
+}
+
+nlohmann::json StreamJson(const bag::StreamStats& s) {
+  return {{"bags", s.bags},
+          {"message_bytes", s.message_bytes},
+          {"scans", s.scans},
+          {"points", s.points},
+          {"frames", s.frames},
+          {"frames_with_masks", s.frames_with_labels},
+          {"poses", s.poses},
+          {"skipped", s.skipped},
+          {"warnings", s.warnings}};
+}
+
+store::LocalizeResult ToStoreResult(const localize::LocalizeResult& r) {
+  store::LocalizeResult out;
+  for (const localize::LocalizedTree& t : r.trees) {
+    if (!t.detected) continue;
+    out.detected_trees.push_back(
+        {t.id, t.row, t.position.x(), t.position.y(), t.position.z()});
+  }
+  for (const localize::LocalizedFruit& f : r.fruits) {
+    store::FruitRecord rec;
+    rec.x = f.position.x();
+    rec.y = f.position.y();
+    rec.z = f.position.z();
+    rec.diameter_m = f.diameter_m;
+    rec.diameter_sigma_m = f.diameter_sigma_m;
+    rec.size_method = f.size_method;
+    rec.size_points = f.size_points;
+    rec.tree = f.tree;
+    rec.observation_count = static_cast<int32_t>(f.observations.size());
+    for (const localize::FruitObservationSummary& o : f.observations) {
+      rec.observations.push_back({o.frame, o.stamp_s, o.box_x0, o.box_y0, o.box_x1, o.box_y1,
+                                  o.u, o.v});
+    }
+    out.fruits.push_back(std::move(rec));
+  }
+  return out;
+}
+
 }  // namespace
 
-absl::Status RunLocalizeJob(JobContext& ctx, const bag::SensorProfile& profile) {
+absl::StatusOr<localize::LocalizeOptions> JobOptions(const store::JobRecord& job,
+                                                    bool masks_available) {
+  localize::LocalizeOptions options;
+  nlohmann::json params = nlohmann::json::object();
+  if (!job.params_json.empty()) {
+    params = nlohmann::json::parse(job.params_json, nullptr, false);
+    if (params.is_discarded()) return absl::InvalidArgumentError("job parameters are not JSON");
+  }
+  // Default backend: the masks the bag carries, else the built-in segmenter.
+  options.segmentation.backend = masks_available ? "masks" : "builtin";
+  ORCHARD_RETURN_IF_ERROR(localize::ApplyOptionsJson(params, &options));
+  if (options.segmentation.backend == "masks" && !masks_available) {
+    return absl::FailedPreconditionError(
+        "segmentation.backend is \"masks\" but the bags have no mask topic");
+  }
+  return options;
+}
+
+absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
+  const bag::SensorProfile& profile = config.profile;
   if (!ctx.job().session_id) return absl::InvalidArgumentError("localize job without a session");
   int64_t session_id = *ctx.job().session_id;
-  ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("load", 0.02, "reading the session"));
+  ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("load", 0.01, "reading the session"));
   ORCHARD_ASSIGN_OR_RETURN(store::SessionRecord session, ctx.store()->GetSession(session_id));
   if (session.bags.empty()) {
     return absl::FailedPreconditionError(absl::StrCat("session S", session_id, " has no bags"));
   }
 
-  ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("inspect", 0.05, "reading bag indexes"));
+  ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("inspect", 0.02, "reading bag indexes"));
   std::vector<InspectedBag> bags;
+  std::vector<std::string> paths;
+  bool masks_available = false;
+  double duration = 0;
   for (size_t i = 0; i < session.bags.size(); ++i) {
     ORCHARD_ASSIGN_OR_RETURN(InspectedBag b, Inspect(session.bags[i], *ctx.blobs(), profile));
+    for (const bag::TopicSummary& t : b.summary.topics) {
+      if (t.name == profile.masks_topic && t.message_count > 0) masks_available = true;
+    }
+    duration += b.summary.duration_s();
+    paths.push_back(ctx.blobs()->Absolute(b.record.path));
     bags.push_back(std::move(b));
-    ctx.Progress(0.05 + 0.85 * static_cast<double>(i + 1) / session.bags.size(),
-                 absl::StrCat("inspected ", i + 1, " of ", session.bags.size(), " bags"));
   }
+  ORCHARD_ASSIGN_OR_RETURN(localize::LocalizeOptions options,
+                           JobOptions(ctx.job(), masks_available));
+  std::vector<std::string> warnings;
+  ORCHARD_ASSIGN_OR_RETURN(localize::TreeLayout layout,
+                           LoadLayout(*ctx.store(), session, &warnings));
+
+  ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("stream", 0.05, "decoding, segmenting, fusing, tracking"));
+  ORCHARD_ASSIGN_OR_RETURN(std::unique_ptr<localize::SessionLocalizer> localizer,
+                           localize::SessionLocalizer::Create(options, std::move(layout)));
+  const double start = bags.front().summary.start_time_ns * 1e-9;
+  int64_t frames = 0;
+  auto on_frame = [&](double stamp) -> absl::Status {
+    if (++frames % 25 != 0) return absl::OkStatus();
+    ORCHARD_RETURN_IF_ERROR(ctx.CheckPoint());
+    const double done = duration > 0 ? std::clamp((stamp - start) / duration, 0.0, 1.0) : 0.0;
+    ctx.Progress(0.05 + 0.75 * done,
+                 absl::StrFormat("%d frames, %.0f of %.0f s", frames, stamp - start, duration));
+    return absl::OkStatus();
+  };
+  LocalizeSink sink(localizer.get(), config.calibration, on_frame);
+  bag::StreamOptions stream_options;
+  stream_options.require_masks = options.segmentation.backend == "masks";
+  if (config.calibration) stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
+  bag::StreamStats stats;
+  absl::Status streamed = bag::StreamSession(paths, profile, stream_options, sink, &stats);
+  if (!streamed.ok()) {
+    std::string msg(streamed.message());
+    for (size_t i = 0; i < bags.size(); ++i) {
+      msg = absl::StrReplaceAll(msg, {{paths[i], bags[i].record.file_name}});
+    }
+    return absl::Status(streamed.code(), msg);
+  }
+  auto on_stage = [&](const std::string& stage, double fraction) {
+    return ctx.BeginStage(stage, 0.8 + 0.15 * fraction, stage);
+  };
+  ORCHARD_ASSIGN_OR_RETURN(localize::LocalizeResult located, localizer->Finish(on_stage));
 
   ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("store", 0.95, "storing the result"));
-  store::LocalizeResult result;
+  store::LocalizeResult result = ToStoreResult(located);
   result.job_id = ctx.job().id;
   result.session_id = session_id;
   nlohmann::json bags_json = nlohmann::json::array();
-  double duration = 0;
   for (const InspectedBag& b : bags) {
     for (const bag::TopicSummary& t : b.summary.topics) {
       result.topics.push_back(store::BagTopicRecord{
           b.record.id, t.name, t.datatype, static_cast<int64_t>(t.message_count),
           bag::NanosToSeconds(t.first_time_ns), bag::NanosToSeconds(t.last_time_ns)});
     }
-    duration += b.summary.duration_s();
     bags_json.push_back(BagJson(b));
   }
   result.stage_seconds = ctx.FinishStages();
+  for (const auto& [stage, seconds] : located.summary.stage_seconds) {
+    if (stage.rfind("stream.", 0) == 0) result.stage_seconds.emplace_back(stage, seconds);
+  }
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [stage, seconds] : result.stage_seconds) stages[stage] = seconds;
+  for (const std::string& w : sink.warnings()) warnings.push_back(w);
   nlohmann::json summary = {{"bags", bags_json},
                             {"duration_s", duration},
                             {"fruit_count", result.fruits.size()},
-                            {"pipeline", "inspect"}};
+                            {"tree_count", located.trees.size()},
+                            {"pipeline", "localize"},
+                            {"segmentation", options.segmentation.backend},
+                            {"rig", sink.rig_source()},
+                            {"localization", SummaryJson(located.summary)},
+                            {"stream", StreamJson(stats)},
+                            {"warnings", warnings}};
   result.session_summary_json = summary.dump();
   summary["stage_seconds"] = stages;
+  summary["parameters"] = localize::OptionsToJson(options);
   result.job_result_json = summary.dump();
+  spdlog::info("job J{} session S{}: {}", ctx.job().id, session_id,
+               located.summary.BriefReport());
   return ctx.store()->StoreLocalizeResult(result);
 }
 

@@ -5,6 +5,7 @@ add_library(orchard_store STATIC
   records.cc
   sqlite_store.cc
   sqlite_store_sessions.cc
+  sqlite_store_trees.cc
   sqlite_store_jobs.cc
   sqlite_store_results.cc
   blob_store.cc)

@@ -16,6 +16,18 @@ struct OrchardRecord {
   int32_t tree_count = 0;
 };
 
+// A tree of an orchard's layout. Positions are in the first session's map
+// frame (metres), lat/lon WGS84 degrees; a tree has x/y, lat/lon or both.
+struct TreeRecord {
+  int64_t id = 0;
+  int64_t orchard_id = 0;
+  std::string name;
+  std::string row;  // empty: no row
+  std::optional<double> x, y, z;
+  std::optional<double> lat, lon;
+  std::string source = "imported";  // "imported" or "detected"
+};
+
 struct BagRecord {
   int64_t id = 0;
   std::string sha256;
@@ -168,11 +180,22 @@ struct TokenRecord {
 
 // What a localization job stores, in one transaction that also removes any
 // earlier (partial) result of the same session.
+// A tree the localization job found (trunk detection); added to the orchard's trees as
+// 'detected' when no tree of that name exists yet (imported layouts take precedence).
+struct DetectedTreeRecord {
+  std::string name;
+  std::string row;
+  double x = 0, y = 0, z = 0;
+};
+
 struct LocalizeResult {
   int64_t job_id = 0;
   int64_t session_id = 0;
   std::vector<BagTopicRecord> topics;
+  // FruitRecord::tree names a tree of the orchard (imported, or one of detected_trees);
+  // tree_id is resolved from it when unset.
   std::vector<FruitRecord> fruits;
+  std::vector<DetectedTreeRecord> detected_trees;
   std::vector<std::pair<std::string, double>> stage_seconds;
   std::string session_summary_json = "{}";
   std::string job_result_json = "{}";

@@ -29,6 +29,10 @@ class SqliteStore final : public Store {
   absl::StatusOr<std::vector<OrchardRecord>> ListOrchards(
       const PageSpec& page, const std::vector<std::string>& scope) override;
 
+  absl::Status ReplaceTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees) override;
+  absl::Status MergeTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees) override;
+  absl::StatusOr<std::vector<TreeRecord>> ListTrees(int64_t orchard_id) override;
+
   absl::StatusOr<std::optional<BagRecord>> FindBag(const std::string& sha256) override;
   absl::StatusOr<UploadRecord> CreateUpload(const UploadRecord& u) override;
   absl::StatusOr<std::optional<UploadRecord>> FindOpenUpload(int64_t orchard_id,
@@ -94,6 +98,7 @@ class SqliteStore final : public Store {
   template <typename T>
   T WithReader(const std::function<T(SqliteDb&)>& fn);
 
+  absl::Status ImportTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees, bool replace);
   absl::StatusOr<SessionRecord> ReadSession(SqliteDb& db, int64_t id);
   absl::StatusOr<JobRecord> ReadJob(SqliteDb& db, int64_t id);
 

@@ -18,7 +18,61 @@ absl::Status DeleteSessionResults(SqliteDb& db, int64_t session_id) {
   return absl::OkStatus();
 }
 
+absl::StatusOr<int64_t> OrchardOfSession(SqliteDb& db, int64_t session_id) {
+  ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare("SELECT orchard_id FROM sessions WHERE id = ?"));
+  st.Bind(1, session_id);
+  ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
+  if (!row) return absl::NotFoundError(absl::StrCat("session S", session_id, " not found"));
+  return st.Int(0);
+}
+
+absl::StatusOr<int64_t> EnsureRow(SqliteDb& db, int64_t orchard_id, const std::string& row) {
+  ORCHARD_ASSIGN_OR_RETURN(
+      Statement ins,
+      db.Prepare("INSERT OR IGNORE INTO orchard_rows (orchard_id, name) VALUES (?, ?)"));
+  ins.Bind(1, orchard_id).Bind(2, row);
+  ORCHARD_RETURN_IF_ERROR(ins.Run());
+  ORCHARD_ASSIGN_OR_RETURN(
+      Statement sel, db.Prepare("SELECT id FROM orchard_rows WHERE orchard_id = ? AND name = ?"));
+  sel.Bind(1, orchard_id).Bind(2, row);
+  ORCHARD_ASSIGN_OR_RETURN(bool found, sel.Step());
+  if (!found) return absl::InternalError("orchard row vanished");
+  return sel.Int(0);
+}
+
+// Tree name -> id for the orchard, after adding the detected trees that are new.
+absl::StatusOr<std::map<std::string, int64_t>> ResolveTrees(SqliteDb& db,
+                                                           const LocalizeResult& r) {
+  ORCHARD_ASSIGN_OR_RETURN(int64_t orchard_id, OrchardOfSession(db, r.session_id));
+  ORCHARD_ASSIGN_OR_RETURN(
+      Statement ins, db.Prepare("INSERT OR IGNORE INTO trees (orchard_id, row_id, name, x, y, z, "
+                                "source) VALUES (?, ?, ?, ?, ?, ?, 'detected')"));
+  for (const DetectedTreeRecord& t : r.detected_trees) {
+    ins.Bind(1, orchard_id);
+    if (t.row.empty()) {
+      ins.BindNull(2);
+    } else {
+      ORCHARD_ASSIGN_OR_RETURN(int64_t row_id, EnsureRow(db, orchard_id, t.row));
+      ins.Bind(2, row_id);
+    }
+    ins.Bind(3, t.name).Bind(4, t.x).Bind(5, t.y).Bind(6, t.z);
+    ORCHARD_RETURN_IF_ERROR(ins.Run());
+    ins.Reset();
+  }
+  ORCHARD_ASSIGN_OR_RETURN(Statement sel,
+                           db.Prepare("SELECT name, id FROM trees WHERE orchard_id = ?"));
+  sel.Bind(1, orchard_id);
+  std::map<std::string, int64_t> ids;
+  while (true) {
+    ORCHARD_ASSIGN_OR_RETURN(bool row, sel.Step());
+    if (!row) break;
+    ids[sel.Text(0)] = sel.Int(1);
+  }
+  return ids;
+}
+
 absl::Status InsertFruits(SqliteDb& db, const LocalizeResult& r) {
+  ORCHARD_ASSIGN_OR_RETURN(const auto tree_ids, ResolveTrees(db, r));
   ORCHARD_ASSIGN_OR_RETURN(
       Statement fruit,
       db.Prepare("INSERT INTO fruits (session_id, job_id, tree_id, x, y, z, diameter_m, "
@@ -32,8 +86,13 @@ absl::Status InsertFruits(SqliteDb& db, const LocalizeResult& r) {
                  "box_y1, u, v) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"));
   for (const FruitRecord& f : r.fruits) {
     fruit.Bind(1, r.session_id).Bind(2, r.job_id);
-    if (f.tree_id) {
-      fruit.Bind(3, *f.tree_id);
+    std::optional<int64_t> tree_id = f.tree_id;
+    if (!tree_id && !f.tree.empty()) {
+      auto it = tree_ids.find(f.tree);
+      if (it != tree_ids.end()) tree_id = it->second;
+    }
+    if (tree_id) {
+      fruit.Bind(3, *tree_id);
     } else {
       fruit.BindNull(3);
     }

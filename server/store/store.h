@@ -30,6 +30,20 @@ class Store {
   virtual absl::StatusOr<std::vector<OrchardRecord>> ListOrchards(
       const PageSpec& page, const std::vector<std::string>& scope) = 0;
 
+  // Trees. ReplaceTrees makes `trees` the orchard's imported layout (imported
+  // trees not listed are deleted); MergeTrees adds them and updates the trees
+  // of the same names. Both run in one transaction, create the rows named in
+  // orchard_rows and mark the trees "imported" (a detected tree of the same
+  // name becomes imported). A tree that keeps its name keeps its id, so fruits
+  // assigned to it stay assigned (not recomputed); fruits of a deleted tree
+  // become unassigned (fruits.tree_id ON DELETE SET NULL); no fruit is deleted.
+  // InvalidArgument for a duplicate name.
+  virtual absl::Status ReplaceTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees) = 0;
+  virtual absl::Status MergeTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees) = 0;
+  // All trees of the orchard (imported and detected) in the order they were
+  // first stored.
+  virtual absl::StatusOr<std::vector<TreeRecord>> ListTrees(int64_t orchard_id) = 0;
+
   // Bags and uploads.
   virtual absl::StatusOr<std::optional<BagRecord>> FindBag(const std::string& sha256) = 0;
   virtual absl::StatusOr<UploadRecord> CreateUpload(const UploadRecord& u) = 0;

@@ -6,3 +6,22 @@ orchard_warnings(store_bench)
 add_executable(upload_core_bench upload_core_bench.cc)
 target_link_libraries(upload_core_bench PRIVATE orchard_api_core benchmark::benchmark)
 orchard_warnings(upload_core_bench)
+
+# Scores a segmentation backend on simulator frames (see the file's header).
+add_executable(segmentation_eval segmentation_eval.cc)
+target_link_libraries(segmentation_eval PRIVATE orchard_segmentation orchard_sim CLI11::CLI11)
+orchard_warnings(segmentation_eval)
+
+if(TARGET orchard_fusion)
+  add_executable(projection_bench projection_bench.cc)
+  target_link_libraries(projection_bench PRIVATE orchard_fusion benchmark::benchmark)
+  orchard_warnings(projection_bench)
+endif()
+
+# Streaming speed of the bag frame source (a plain main: frame_source_bench BAG...).
+if(TARGET orchard_bag)
+  add_executable(frame_source_bench frame_source_bench.cc)
+  # Rosbag::storage: --decode-scan builds a sensor_msgs/PointCloud2 itself.
+  target_link_libraries(frame_source_bench PRIVATE orchard_bag Rosbag::storage)
+  orchard_warnings(frame_source_bench)
+endif()

@@ -2,7 +2,8 @@
 # End-to-end test of the REST front end against a real orchardd:
 # health, auth (401/WWW-Authenticate), JSON mapping errors, orchards, the
 # tus-style resumable upload (POST, PATCH, HEAD, 409 on a wrong offset, 415),
-# a session whose job is watched to its end over :watch, OpenAPI, metrics.
+# a session whose job is watched to its end over :watch, tree layouts, job
+# parameters, OpenAPI, metrics.
 # Usage: rest_e2e_test.sh PATH/TO/orchardd
 set -uo pipefail
 source "$(dirname "$0")/lib.sh"
@@ -114,6 +115,33 @@ expect_eq "$(http GET "/v1/orchards/$ORCHARD/fruits?session=$SESSION&page_size=1
   200 "fruits"
 expect_eq "$(http GET "/v1/orchards/$ORCHARD/export" -H "$(auth)")" 200 "export"
 
+# --- tree layouts and job parameters ------------------------------------------------------
+TREES="trees-$RANDOM"
+expect_eq "$(http POST "/v1/orchards/$TREES/trees:import" -H "$(auth)" \
+  -d '{"trees":[{"id":"T1","row":"R1","position":[1,2,0.5]},{"id":"T2","row":"R1","lat":46.5,"lon":11.1}],"replace":true}')" \
+  200 "import trees (creates the orchard)"
+expect_eq "$(json 'd["tree_count"]')" 2 "import answers the tree count"
+expect_eq "$(http GET "/v1/orchards/$TREES/trees" -H "$(auth)")" 200 "list trees"
+expect_eq "$(json '",".join(t["id"] + ":" + t["source"] for t in d["trees"])')" \
+  "T1:imported,T2:imported" "listed trees"
+expect_eq "$(json 'd["trees"][1]["has_latlon"]')" True "lat/lon tree"
+expect_eq "$(http GET "/v1/orchards/$TREES" -H "$(auth)")" 200 "orchard created by the import"
+expect_eq "$(json 'd["orchard"]["tree_count"]')" 2 "orchard tree_count"
+expect_eq "$(http POST "/v1/orchards/$TREES/trees:import" -H "$(auth)" \
+  -d '{"trees":[{"id":"T3","position":[3,3]}],"replace":true}')" 200 "re-import"
+expect_eq "$(json 'd["tree_count"]')" 1 "re-import with replace replaces"
+expect_eq "$(http POST "/v1/orchards/$TREES/trees:import" -H "$(auth)" -d '{"trees":[{"id":"T1"}]}')" \
+  400 "a tree without position is 400"
+expect_contains "$(body)" "trees[0] (T1)" "the 400 names the tree"
+expect_eq "$(http GET /v1/orchards/no-such-orchard/trees -H "$(auth)")" 404 "trees of an unknown orchard"
+expect_eq "$(http POST /v1/sessions -H "$(auth)" \
+  -d "{\"orchard\":\"$TREES\",\"date\":\"2024-06-12\",\"uploads\":[\"uploads/U999999\"],\"parameters\":\"fast\"}")" \
+  400 "non-object parameters are 400"
+expect_eq "$(http POST /v1/sessions -H "$(auth)" \
+  -d "{\"orchard\":\"$TREES\",\"date\":\"2024-06-12\",\"uploads\":[\"uploads/U999999\"],\"parameters\":{\"a\":{\"b\":1}}}")" \
+  400 "nested parameters are 400"
+expect_contains "$(body)" "parameter 'a' holds an object" "the 400 names the parameter"
+
 # --- tokens and scope --------------------------------------------------------------------
 expect_eq "$(http POST /v1/tokens -H "$(auth)" \
   -d '{"name":"viewer","role":"ROLE_VIEWER","orchard":"other-orchard"}')" 200 "create token"
@@ -123,6 +151,8 @@ expect_eq "$(http GET "/v1/orchards/$ORCHARD" -H "Authorization: Bearer $VIEWER"
   "out-of-scope orchard is 403"
 expect_eq "$(http POST /v1/orchards -H "Authorization: Bearer $VIEWER" -d '{"name":"other-orchard"}')" \
   403 "viewer cannot create"
+expect_eq "$(http POST /v1/orchards/other-orchard/trees:import -H "Authorization: Bearer $VIEWER" \
+  -d '{"trees":[{"id":"T1","position":[1,2]}]}')" 403 "viewer cannot import trees"
 expect_eq "$(http GET /v1/tokens -H "$(auth)")" 200 "list tokens"
 expect_eq "$(http DELETE "/v1/tokens/$TOKEN_ID" -H "$(auth)")" 200 "delete token"
 expect_eq "$(http GET /v1/orchards -H "Authorization: Bearer $VIEWER")" 401 "deleted token is 401"

@@ -18,6 +18,7 @@ add_executable(integration_test
   lifecycle_test.cc
   python_client_test.cc
   simulator_bag_test.cc
+  trees_test.cc
   upload_test.cc)
 target_include_directories(integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(integration_test PRIVATE

@@ -128,7 +128,7 @@ TEST(RouteTableTest, EveryRouteIsWellFormedAndUnique) {
       EXPECT_EQ(route.response, nullptr);
     }
   }
-  EXPECT_EQ(V1Routes().size(), 21u);
+  EXPECT_EQ(V1Routes().size(), 23u);
 }
 
 // --- query parameter conversion ----------------------------------------------

@@ -4,8 +4,11 @@ add_executable(bag_test
   bag_error_test.cc
   bag_file_layout_test.cc
   bag_summary_test.cc
+  frame_source_test.cc
   inspect_report_test.cc
   real_bag_test.cc
+  sensor_decoders_test.cc
+  sensor_messages_test.cc
   sensor_profile_test.cc
   simple_yaml_test.cc
   test_bag_writer.cc

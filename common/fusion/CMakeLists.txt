@@ -1,0 +1,12 @@
+add_library(orchard_fusion
+  fuse_frame.cc
+  point_window.cc
+  projection.cc
+  trajectory.cc
+  voxel_map.cc)
+target_include_directories(orchard_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(orchard_fusion SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(orchard_fusion PUBLIC
+  orchard_geometry orchard_base ${OpenCV_LIBS} Eigen3::Eigen
+  absl::status absl::statusor absl::strings absl::flat_hash_map)
+orchard_warnings(orchard_fusion)

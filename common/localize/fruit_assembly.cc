@@ -1,0 +1,174 @@
+#include "localize/fruit_assembly.h"
+
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+#include "common/base/status_macros.h"
+#include "localize/tree_step.h"
+#include "refinement/reprojection_refinement.h"
+#include "sizing/size_estimate.h"
+#include "tracking/count_rule.h"
+#include "tracking/reidentify.h"
+
+namespace orchard::localize {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class StageTimer {
+ public:
+  StageTimer(LocalizeSummary* summary, const StageCallback& callback)
+      : summary_(summary), callback_(callback) {}
+  ~StageTimer() { Close(); }
+  absl::Status Begin(const std::string& name, double fraction) {
+    Close();
+    name_ = name;
+    start_ = Clock::now();
+    return callback_ ? callback_(name, fraction) : absl::OkStatus();
+  }
+  void Close() {
+    if (name_.empty()) return;
+    summary_->stage_seconds[name_] +=
+        std::chrono::duration<double>(Clock::now() - start_).count();
+    name_.clear();
+  }
+
+ private:
+  LocalizeSummary* summary_;
+  const StageCallback& callback_;
+  std::string name_;
+  Clock::time_point start_;
+};
+
+FruitObservationSummary Summarize(const fusion::Observation& o) {
+  FruitObservationSummary s;
+  s.frame = o.frame;
+  s.stamp_s = o.stamp_s;
+  s.box_x0 = o.box.x;
+  s.box_y0 = o.box.y;
+  s.box_x1 = o.box.x + o.box.width;
+  s.box_y1 = o.box.y + o.box.height;
+  s.u = o.pixel_centroid.x();
+  s.v = o.pixel_centroid.y();
+  return s;
+}
+
+absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions& options,
+                                                           AssemblyInput& input,
+                                                           LocalizeSummary& summary,
+                                                           StageTimer& timer) {
+  std::vector<tracking::Track> tracks = std::move(input.tracks);
+  auto reid = [&]() -> absl::Status {
+    ORCHARD_RETURN_IF_ERROR(timer.Begin("reidentify", 0.1));
+    if (!options.reid.enabled) return absl::OkStatus();
+    const size_t before = tracks.size();
+    ORCHARD_ASSIGN_OR_RETURN(tracking::ReidResult merged,
+                             tracking::Reidentify(input.camera, input.views, std::move(tracks),
+                                                  options.reid));
+    tracks = std::move(merged.tracks);
+    summary.tracks_merged_by_reid += static_cast<int64_t>(before - tracks.size());
+    return absl::OkStatus();
+  };
+  auto count = [&]() -> absl::Status {
+    ORCHARD_RETURN_IF_ERROR(timer.Begin("count", 0.3));
+    ORCHARD_ASSIGN_OR_RETURN(tracking::CountSplit split,
+                             tracking::ApplyCountRule(std::move(tracks), options.count));
+    summary.tracks_dropped_by_count_rule += static_cast<int64_t>(split.dropped.size());
+    tracks = std::move(split.counted);
+    return absl::OkStatus();
+  };
+  if (options.pipeline.count_after_reid) {
+    ORCHARD_RETURN_IF_ERROR(reid());
+    ORCHARD_RETURN_IF_ERROR(count());
+  } else {
+    ORCHARD_RETURN_IF_ERROR(count());
+    ORCHARD_RETURN_IF_ERROR(reid());
+  }
+  return tracks;
+}
+
+}  // namespace
+
+absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, AssemblyInput input,
+                                              LocalizeSummary summary,
+                                              const StageCallback& stage) {
+  LocalizeResult result;
+  {
+    StageTimer timer(&summary, stage);
+    ORCHARD_ASSIGN_OR_RETURN(std::vector<tracking::Track> tracks,
+                             CountAndMerge(options, input, summary, timer));
+
+    ORCHARD_RETURN_IF_ERROR(timer.Begin("size", 0.4));
+    std::vector<sizing::SizeEstimate> sizes;
+    std::vector<Eigen::Vector3d> positions;
+    std::vector<tracking::Track> kept;
+    for (tracking::Track& track : tracks) {
+      ORCHARD_ASSIGN_OR_RETURN(
+          sizing::SizeEstimate size,
+          sizing::EstimateSize(track.observations, input.camera, options.sizing, input.views));
+      std::optional<Eigen::Vector3d> position =
+          options.pipeline.position == "centroid" ? tracking::MeanCentroid(track) : size.center_map;
+      if (!position) position = tracking::MeanCentroid(track);
+      if (!position) {
+        ++summary.frames_skipped["fruit tracks without LiDAR points (no position)"];
+        continue;
+      }
+      sizes.push_back(std::move(size));
+      positions.push_back(*position);
+      kept.push_back(std::move(track));
+    }
+
+    ORCHARD_RETURN_IF_ERROR(timer.Begin("refine", 0.6));
+    if (options.refinement.enabled && !kept.empty()) {
+      std::vector<refinement::FruitTrack> fruits(kept.size());
+      for (size_t i = 0; i < kept.size(); ++i) {
+        fruits[i].initial_position_map = positions[i];
+        for (const fusion::Observation& o : kept[i].observations) {
+          fruits[i].observations.push_back({o.frame, o.pixel_centroid, 1.0});
+        }
+      }
+      refinement::RefineOptions ro = options.refinement;
+      ro.num_threads = std::max(1, options.pipeline.threads);
+      ORCHARD_ASSIGN_OR_RETURN(refinement::RefineResult refined,
+                               refinement::RefineFruitPositions(input.camera, input.views, fruits,
+                                                                ro));
+      if (refined.summary.usable) positions = refined.positions_map;
+      summary.refinement_report = refined.summary.brief_report;
+      summary.refinement_converged = refined.summary.usable;
+      summary.refinement_initial_cost = refined.summary.initial_cost;
+      summary.refinement_final_cost = refined.summary.final_cost;
+    } else {
+      summary.refinement_report = "refinement disabled";
+    }
+
+    ORCHARD_RETURN_IF_ERROR(timer.Begin("trees", 0.8));
+    ORCHARD_ASSIGN_OR_RETURN(TreeStepResult trees,
+                             AssignFruitTrees(options, input.map_points, input.layout, positions,
+                                              input.session_start));
+    summary.trunks_detected = trees.trunks_detected;
+    summary.tree_source = trees.source;
+    for (const std::string& w : trees.warnings) summary.warnings.push_back(w);
+    result.trees = std::move(trees.trees);
+
+    for (size_t i = 0; i < kept.size(); ++i) {
+      LocalizedFruit f;
+      f.position = positions[i];
+      f.diameter_m = sizes[i].diameter_m;
+      f.diameter_sigma_m = sizes[i].sigma_m;
+      f.size_method = sizes[i].method;
+      f.size_points = sizes[i].points;
+      f.tree = trees.fruit_tree[i];
+      for (const fusion::Observation& o : kept[i].observations) {
+        f.observations.push_back(Summarize(o));
+      }
+      if (f.diameter_m) ++summary.fruits_sized;
+      if (!f.tree.empty()) ++summary.fruits_with_tree;
+      result.fruits.push_back(std::move(f));
+    }
+    summary.fruits = static_cast<int64_t>(result.fruits.size());
+  }
+  result.summary = std::move(summary);
+  return result;
+}
+
+}  // namespace orchard::localize

@@ -1,0 +1,54 @@
+#include "localize/localize_options.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/base/status_macros.h"
+
+namespace orchard::localize {
+namespace {
+
+absl::Status Prefixed(const std::string& prefix, const absl::Status& s) {
+  if (s.ok()) return s;
+  return absl::Status(s.code(), absl::StrCat(prefix, ": ", s.message()));
+}
+
+}  // namespace
+
+absl::Status TreeOptions::Validate() const {
+  ORCHARD_RETURN_IF_ERROR(assign.Validate());
+  ORCHARD_RETURN_IF_ERROR(trunks.Validate());
+  ORCHARD_RETURN_IF_ERROR(layout.Validate());
+  ORCHARD_RETURN_IF_ERROR(align.Validate());
+  if (max_shift_trees < 0) return absl::InvalidArgumentError("max_shift_trees must be >= 0");
+  return absl::OkStatus();
+}
+
+absl::Status PipelineOptions::Validate() const {
+  if (threads < 1 || threads > 64) return absl::InvalidArgumentError("threads must be in 1..64");
+  if (!(max_point_range_m > 0)) return absl::InvalidArgumentError("max_point_range_m must be > 0");
+  if (!(map_voxel_m > 0)) return absl::InvalidArgumentError("map_voxel_m must be > 0");
+  if (!(map_max_range_m > 0)) return absl::InvalidArgumentError("map_max_range_m must be > 0");
+  if (position != "center" && position != "centroid") {
+    return absl::InvalidArgumentError("position must be \"center\" or \"centroid\"");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status LocalizeOptions::Validate() const {
+  if (segmentation.backend != "masks") {
+    ORCHARD_RETURN_IF_ERROR(Prefixed("segmentation", segmentation.Validate()));
+  } else if (segmentation.min_area_px < 0) {
+    return absl::InvalidArgumentError("segmentation: min_area_px must be >= 0");
+  }
+  ORCHARD_RETURN_IF_ERROR(Prefixed("window", window.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("fusion", fusion.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("tracking", tracking.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("count", count.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("refinement", refinement.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("reid", reid.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("sizing", sizing.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));
+  return absl::OkStatus();
+}
+
+}  // namespace orchard::localize

@@ -1,0 +1,71 @@
+#pragma once
+
+// Every parameter of the 3D localization (METHOD.md section B) in one struct, with the defaults
+// of METHOD.md; `(ours)` choices are options too. Reported back with each job's result and
+// settable per job by dotted key (options_table.h).
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "fusion/fuse_frame.h"
+#include "fusion/point_window.h"
+#include "refinement/refine_options.h"
+#include "segmentation/segmenter.h"
+#include "sizing/sizing_options.h"
+#include "tracking/count_rule.h"
+#include "tracking/frame_tracker.h"
+#include "tracking/reidentify.h"
+#include "trees/layout_alignment.h"
+#include "trees/tree_assignment.h"
+#include "trees/tree_layout.h"
+#include "trees/trunk_detection.h"
+
+namespace orchard::localize {
+
+struct TreeOptions {
+  trees::TreeAssignOptions assign;
+  trees::TrunkOptions trunks;
+  trees::LayoutOptions layout;
+  trees::AlignOptions align;
+  // Whole-tree shifts along the row tried when aligning a layout from another session.
+  int max_shift_trees = 4;
+  absl::Status Validate() const;
+};
+
+struct PipelineOptions {
+  // Worker threads for segmentation (1: segment on the calling thread).
+  int threads = 2;
+  // Scan points farther than this from the LiDAR are dropped before accumulation (they are
+  // beyond any fruit the camera resolves; the projection culls beyond fusion.max_depth_m).
+  double max_point_range_m = 8.0;
+  // Voxel size of the session map used for trunk detection.
+  double map_voxel_m = 0.05;
+  // Points of the map farther than this from the LiDAR are not mapped (ground far away).
+  double map_max_range_m = 6.0;
+  // (ours) Re-identification before the count rule, so a fruit lost and re-tracked counts when
+  // its merged track passes the rule; false: the METHOD.md order (count rule, then re-id).
+  bool count_after_reid = true;
+  // Fruit position: "center" (the sizing step's centre estimate: sphere centre or the point
+  // centroid pushed back by the radius) or "centroid" (the paper's centroid of the gated points).
+  std::string position = "center";
+  // Tracks whose observations all lack LiDAR points have no position: dropped (counted in the
+  // summary as "no position").
+  absl::Status Validate() const;
+};
+
+struct LocalizeOptions {
+  segmentation::SegmenterOptions segmentation;
+  fusion::PointWindowOptions window;
+  fusion::FusionOptions fusion;
+  tracking::TrackerOptions tracking;
+  tracking::CountRuleOptions count;
+  refinement::RefineOptions refinement;
+  tracking::ReidOptions reid;
+  sizing::SizingOptions sizing;
+  TreeOptions trees;
+  PipelineOptions pipeline;
+
+  absl::Status Validate() const;
+};
+
+}  // namespace orchard::localize

@@ -1,0 +1,312 @@
+#include "localize/localizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <future>
+#include <mutex>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/base/status_macros.h"
+#include "fusion/fuse_frame.h"
+#include "fusion/point_window.h"
+#include "fusion/trajectory.h"
+#include "fusion/voxel_map.h"
+#include "localize/fruit_assembly.h"
+#include "segmentation/label_masks.h"
+#include "tracking/frame_tracker.h"
+
+namespace orchard::localize {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Instances = std::vector<segmentation::Instance>;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Drops returns beyond `range` (and at the origin) before they are deskewed and stored.
+void CropRange(fusion::LidarScan* scan, double range) {
+  const float r2 = static_cast<float>(range * range);
+  size_t kept = 0;
+  const bool timed = scan->time_offset_s.size() == scan->points.size();
+  for (size_t i = 0; i < scan->points.size(); ++i) {
+    const float d2 = scan->points[i].squaredNorm();
+    if (d2 > r2 || d2 < 1e-6f) continue;
+    scan->points[kept] = scan->points[i];
+    if (timed) scan->time_offset_s[kept] = scan->time_offset_s[i];
+    ++kept;
+  }
+  scan->points.resize(kept);
+  if (timed) scan->time_offset_s.resize(kept);
+}
+
+struct PendingFrame {
+  fusion::CameraFrame frame;
+  std::shared_future<absl::StatusOr<Instances>> instances;
+};
+
+}  // namespace
+
+class SessionLocalizer::Impl {
+ public:
+  Impl(LocalizeOptions options, TreeLayout layout,
+       std::unique_ptr<segmentation::Segmenter> segmenter)
+      : options_(std::move(options)),
+        layout_(std::move(layout)),
+        segmenter_(std::move(segmenter)),
+        window_(options_.window),
+        map_(fusion::VoxelMapOptions{options_.pipeline.map_voxel_m}),
+        tracker_(options_.tracking) {}
+
+  absl::Status SetRig(const RigState& rig) {
+    ORCHARD_RETURN_IF_ERROR(rig.camera.Validate());
+    rig_ = rig;
+    return absl::OkStatus();
+  }
+  bool HasRig() const { return rig_.has_value(); }
+
+  absl::Status AddPose(const fusion::PoseSample& pose) {
+    if (trajectory_.empty()) first_pose_xy_ = pose.map_from_body.translation().head<2>();
+    ORCHARD_RETURN_IF_ERROR(trajectory_.Add(pose));
+    return Advance(false);
+  }
+
+  absl::Status AddScan(fusion::LidarScan scan) {
+    ++summary_.scans_received;
+    CropRange(&scan, options_.pipeline.max_point_range_m);
+    pending_scans_.push_back(std::move(scan));
+    return Advance(false);
+  }
+
+  absl::Status AddFrame(fusion::CameraFrame frame) {
+    ++summary_.frames_received;
+    if (!rig_) {
+      ++summary_.frames_skipped["no camera calibration yet"];
+      return absl::OkStatus();
+    }
+    if (frame.bgr.empty() && !frame.labels) {
+      ++summary_.frames_skipped["empty image"];
+      return absl::OkStatus();
+    }
+    if (frame.bgr.cols != rig_->camera.width || frame.bgr.rows != rig_->camera.height) {
+      if (!frame.bgr.empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "image at t=", absl::StrFormat("%.3f", frame.stamp_s), " is ", frame.bgr.cols, "x",
+            frame.bgr.rows, " but the camera calibration is ", rig_->camera.width, "x",
+            rig_->camera.height));
+      }
+    }
+    PendingFrame pending;
+    pending.instances = StartSegmentation(frame);
+    pending.frame = std::move(frame);
+    pending_frames_.push_back(std::move(pending));
+    return Advance(false);
+  }
+
+  int64_t frames_processed() const { return summary_.frames_processed; }
+
+  absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage) {
+    auto stage = [&](const std::string& name, double fraction) -> absl::Status {
+      return on_stage ? on_stage(name, fraction) : absl::OkStatus();
+    };
+    ORCHARD_RETURN_IF_ERROR(Advance(true));
+    summary_.stage_seconds["stream.segment_wait"] = segment_wait_s_;
+    summary_.stage_seconds["stream.fuse"] = fuse_s_;
+    summary_.stage_seconds["stream.track"] = track_s_;
+    summary_.stage_seconds["stream.accumulate"] = accumulate_s_;
+    if (!rig_) {
+      return absl::FailedPreconditionError(
+          "no camera calibration: the bags have no CameraInfo and none was configured");
+    }
+    if (summary_.frames_processed == 0) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "no camera frame could be processed (", summary_.frames_received,
+          " received; each needs odometry poses and LiDAR scans around its time)"));
+    }
+    std::vector<tracking::Track> tracks = tracker_.Finish();
+    summary_.tracks = static_cast<int64_t>(tracks.size());
+    AssemblyInput input{rig_->camera, tracker_.views(), std::move(tracks), map_.Points(),
+                        layout_, first_pose_xy_};
+    return AssembleFruits(options_, std::move(input), std::move(summary_), stage);
+  }
+
+ private:
+  std::shared_future<absl::StatusOr<Instances>> StartSegmentation(const fusion::CameraFrame& f) {
+    if (options_.segmentation.backend == "masks") {
+      std::promise<absl::StatusOr<Instances>> p;
+      if (!f.labels) {
+        p.set_value(absl::FailedPreconditionError("no mask for this frame"));
+      } else {
+        p.set_value(segmentation::InstancesFromLabels(*f.labels, options_.segmentation.min_area_px));
+      }
+      return p.get_future().share();
+    }
+    cv::Mat bgr = f.bgr;
+    segmentation::Segmenter* seg = segmenter_.get();
+    std::mutex* mu = &segment_mutex_;
+    const bool serial = seg->Name() == "onnx";
+    if (options_.pipeline.threads <= 1) {
+      std::promise<absl::StatusOr<Instances>> p;
+      p.set_value(seg->Segment(bgr));
+      return p.get_future().share();
+    }
+    return std::async(std::launch::async, [seg, bgr, mu, serial]() -> absl::StatusOr<Instances> {
+             if (serial) {
+               std::lock_guard<std::mutex> lock(*mu);
+               return seg->Segment(bgr);
+             }
+             return seg->Segment(bgr);
+           }).share();
+  }
+
+  // Moves scans into the window once poses cover them, and processes frames whose LiDAR window
+  // is complete. `flush`: the stream ended; process what can be.
+  absl::Status Advance(bool flush) {
+    const Clock::time_point t0 = Clock::now();
+    while (!pending_scans_.empty()) {
+      fusion::LidarScan& scan = pending_scans_.front();
+      absl::StatusOr<fusion::PointCloudView> added =
+          window_.AddScan(scan, trajectory_, rig_ ? rig_->body_from_lidar : body_from_lidar_);
+      if (absl::IsUnavailable(added.status())) {
+        if (!flush) break;
+        ++summary_.frames_skipped["scan after the last pose"];
+      } else if (absl::IsOutOfRange(added.status())) {
+        // before the first pose: never covered
+      } else if (!added.ok()) {
+        return added.status();
+      } else {
+        ++summary_.scans_used;
+        const fusion::PointCloud cropped = CropForMap(*added, scan.stamp_s);
+        map_.Add(cropped.view());
+      }
+      pending_scans_.pop_front();
+    }
+    accumulate_s_ += Seconds(t0);
+    const double half = options_.fusion.window_s / 2;
+    while (!pending_frames_.empty()) {
+      PendingFrame& pf = pending_frames_.front();
+      const double t = pf.frame.stamp_s;
+      const bool window_complete =
+          window_.latest_time_s() >= t + half && trajectory_.latest_stamp_s() >= t + half;
+      if (!window_complete && !flush) {
+        // Bound the frames in flight even when LiDAR or poses stop.
+        if (pending_frames_.size() < 64) break;
+      }
+      ORCHARD_RETURN_IF_ERROR(ProcessFrame(pf));
+      pending_frames_.pop_front();
+      const double keep_from =
+          (pending_frames_.empty() ? t : pending_frames_.front().frame.stamp_s) - half - 0.2;
+      window_.DropBefore(keep_from);
+    }
+    return absl::OkStatus();
+  }
+
+  fusion::PointCloud CropForMap(const fusion::PointCloudView& points, double stamp) const {
+    fusion::PointCloud out;
+    const geometry::Pose pose = trajectory_.AtClamped(stamp);
+    const Eigen::Vector3f c = pose.translation().cast<float>();
+    const float r2 = static_cast<float>(options_.pipeline.map_max_range_m *
+                                        options_.pipeline.map_max_range_m);
+    for (size_t i = 0; i < points.size; ++i) {
+      const float dx = points.x[i] - c.x(), dy = points.y[i] - c.y(), dz = points.z[i] - c.z();
+      if (dx * dx + dy * dy + dz * dz > r2) continue;
+      out.x.push_back(points.x[i]);
+      out.y.push_back(points.y[i]);
+      out.z.push_back(points.z[i]);
+      out.t.push_back(0.0f);
+    }
+    return out;
+  }
+
+  absl::Status ProcessFrame(PendingFrame& pf) {
+    const double t = pf.frame.stamp_s;
+    Clock::time_point t0 = Clock::now();
+    const absl::StatusOr<Instances>& instances = pf.instances.get();
+    segment_wait_s_ += Seconds(t0);
+    if (!instances.ok()) {
+      if (absl::IsFailedPrecondition(instances.status())) {
+        ++summary_.frames_skipped["frame without mask"];
+        return absl::OkStatus();
+      }
+      return absl::Status(instances.status().code(),
+                          absl::StrCat("segmentation of frame ", pf.frame.index, " (t=",
+                                       absl::StrFormat("%.3f", t),
+                                       "): ", instances.status().message()));
+    }
+    if (!trajectory_.Covers(t)) {
+      ++summary_.frames_skipped["no pose at image time"];
+      return absl::OkStatus();
+    }
+    t0 = Clock::now();
+    fusion::CameraView view;
+    view.frame = pf.frame.index;
+    view.stamp_s = t;
+    view.map_from_camera = trajectory_.AtClamped(t) * rig_->body_from_camera;
+    window_.Gather(t, options_.fusion.window_s / 2, &gathered_);
+    if (gathered_.empty()) {
+      ++summary_.frames_skipped["no LiDAR points around image time"];
+      return absl::OkStatus();
+    }
+    ORCHARD_ASSIGN_OR_RETURN(std::vector<fusion::Observation> observations,
+                             fusion::FuseFrame(rig_->camera, view, gathered_.view(), *instances,
+                                               options_.fusion));
+    fuse_s_ += Seconds(t0);
+    summary_.detections += static_cast<int64_t>(observations.size());
+    for (const fusion::Observation& o : observations) {
+      if (o.HasPoints()) ++summary_.detections_with_points;
+    }
+    t0 = Clock::now();
+    ORCHARD_RETURN_IF_ERROR(tracker_.Step(rig_->camera, view, std::move(observations)));
+    track_s_ += Seconds(t0);
+    ++summary_.frames_processed;
+    return absl::OkStatus();
+  }
+
+  LocalizeOptions options_;
+  TreeLayout layout_;
+  std::unique_ptr<segmentation::Segmenter> segmenter_;
+  std::mutex segment_mutex_;
+  std::optional<RigState> rig_;
+  geometry::Pose body_from_lidar_ = geometry::Pose::Identity();
+  fusion::Trajectory trajectory_;
+  fusion::PointWindow window_;
+  fusion::VoxelMap map_;
+  fusion::PointCloud gathered_;
+  tracking::FrameTracker tracker_;
+  std::deque<fusion::LidarScan> pending_scans_;
+  std::deque<PendingFrame> pending_frames_;
+  LocalizeSummary summary_;
+  Eigen::Vector2d first_pose_xy_ = Eigen::Vector2d::Zero();
+  double segment_wait_s_ = 0, fuse_s_ = 0, track_s_ = 0, accumulate_s_ = 0;
+};
+
+absl::StatusOr<std::unique_ptr<SessionLocalizer>> SessionLocalizer::Create(
+    const LocalizeOptions& options, TreeLayout layout) {
+  ORCHARD_RETURN_IF_ERROR(options.Validate());
+  std::unique_ptr<segmentation::Segmenter> segmenter;
+  if (options.segmentation.backend != "masks") {
+    ORCHARD_ASSIGN_OR_RETURN(segmenter, segmentation::MakeSegmenter(options.segmentation));
+  }
+  return std::unique_ptr<SessionLocalizer>(new SessionLocalizer(
+      std::make_unique<Impl>(options, std::move(layout), std::move(segmenter))));
+}
+
+SessionLocalizer::SessionLocalizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SessionLocalizer::~SessionLocalizer() = default;
+absl::Status SessionLocalizer::SetRig(const RigState& rig) { return impl_->SetRig(rig); }
+bool SessionLocalizer::HasRig() const { return impl_->HasRig(); }
+absl::Status SessionLocalizer::AddPose(const fusion::PoseSample& p) { return impl_->AddPose(p); }
+absl::Status SessionLocalizer::AddScan(fusion::LidarScan s) { return impl_->AddScan(std::move(s)); }
+absl::Status SessionLocalizer::AddFrame(fusion::CameraFrame f) {
+  return impl_->AddFrame(std::move(f));
+}
+int64_t SessionLocalizer::frames_processed() const { return impl_->frames_processed(); }
+absl::StatusOr<LocalizeResult> SessionLocalizer::Finish(const StageCallback& on_stage) {
+  return impl_->Finish(on_stage);
+}
+
+}  // namespace orchard::localize

@@ -1,0 +1,138 @@
+#include "localize/options_table.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace orchard::localize {
+namespace {
+
+using nlohmann::json;
+
+void Flatten(const json& value, const std::string& prefix, json* out) {
+  if (value.is_object()) {
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      Flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    }
+    return;
+  }
+  (*out)[prefix] = value;
+}
+
+absl::Status Assign(const std::string& key, const json& v, const OptionRef& ref) {
+  auto wrong = [&](const char* want) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("parameter ", key, ": expected ", want, ", got ", v.dump()));
+  };
+  if (auto* b = std::get_if<bool*>(&ref.field)) {
+    if (!v.is_boolean()) return wrong("true or false");
+    **b = v.get<bool>();
+  } else if (auto* i = std::get_if<int*>(&ref.field)) {
+    if (!v.is_number_integer() && !(v.is_number() && std::floor(v.get<double>()) == v.get<double>())) {
+      return wrong("an integer");
+    }
+    **i = static_cast<int>(v.get<double>());
+  } else if (auto* d = std::get_if<double*>(&ref.field)) {
+    if (!v.is_number()) return wrong("a number");
+    **d = v.get<double>();
+  } else if (auto* s = std::get_if<std::string*>(&ref.field)) {
+    if (!v.is_string()) return wrong("a string");
+    **s = v.get<std::string>();
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
+  return {
+      {"segmentation.backend", &o.segmentation.backend},
+      {"segmentation.model_path", &o.segmentation.model_path},
+      {"segmentation.min_area_px", &o.segmentation.min_area_px},
+      {"window.deskew_step_s", &o.window.deskew_step_s},
+      {"fusion.window_s", &o.fusion.window_s},
+      {"fusion.min_depth_m", &o.fusion.min_depth_m},
+      {"fusion.max_depth_m", &o.fusion.max_depth_m},
+      {"fusion.depth_gating", &o.fusion.depth_gating},
+      {"fusion.depth_gap_m", &o.fusion.depth_gap_m},
+      {"fusion.min_cluster_points", &o.fusion.min_cluster_points},
+      {"fusion.max_cluster_depth_m", &o.fusion.max_cluster_depth_m},
+      {"fusion.occlusion_test", &o.fusion.occlusion_test},
+      {"fusion.occlusion_cell_px", &o.fusion.occlusion_cell_px},
+      {"fusion.occlusion_tolerance_m", &o.fusion.occlusion_tolerance_m},
+      {"tracking.min_iou", &o.tracking.min_iou},
+      {"tracking.max_missed_frames", &o.tracking.max_missed_frames},
+      {"tracking.fallback_to_mask_iou", &o.tracking.fallback_to_mask_iou},
+      {"tracking.reference_observations", &o.tracking.reference_observations},
+      {"count.min_consecutive_frames", &o.count.min_consecutive_frames},
+      {"refinement.enabled", &o.refinement.enabled},
+      {"refinement.position_bound_m", &o.refinement.position_bound_m},
+      {"refinement.loss", &o.refinement.loss},
+      {"refinement.loss_scale_px", &o.refinement.loss_scale_px},
+      {"refinement.refine_poses", &o.refinement.refine_poses},
+      {"refinement.pose_prior_rotation_sigma_rad", &o.refinement.pose_prior_rotation_sigma_rad},
+      {"refinement.pose_prior_translation_sigma_m", &o.refinement.pose_prior_translation_sigma_m},
+      {"refinement.min_observations_per_fruit", &o.refinement.min_observations_per_fruit},
+      {"refinement.max_iterations", &o.refinement.max_iterations},
+      {"reid.enabled", &o.reid.enabled},
+      {"reid.max_distance_m", &o.reid.max_distance_m},
+      {"reid.min_iou", &o.reid.min_iou},
+      {"reid.views_per_side", &o.reid.views_per_side},
+      {"sizing.min_diameter_m", &o.sizing.min_diameter_m},
+      {"sizing.max_diameter_m", &o.sizing.max_diameter_m},
+      {"sizing.min_points_sphere", &o.sizing.min_points_sphere},
+      {"sizing.ransac_threshold_m", &o.sizing.ransac_threshold_m},
+      {"sizing.max_sphere_sigma_m", &o.sizing.max_sphere_sigma_m},
+      {"sizing.mask_percentile", &o.sizing.mask_percentile},
+      {"sizing.mask_boundary_noise_px", &o.sizing.mask_boundary_noise_px},
+      {"sizing.mask_min_area_px", &o.sizing.mask_min_area_px},
+      {"sizing.consistency_sigmas", &o.sizing.consistency_sigmas},
+      {"sizing.center_offset_factor", &o.sizing.center_offset_factor},
+      {"sizing.max_center_sigma_m", &o.sizing.max_center_sigma_m},
+      {"trees.max_distance_m", &o.trees.assign.max_distance_m},
+      {"trees.slice_min_m", &o.trees.trunks.slice_min_m},
+      {"trees.slice_max_m", &o.trees.trunks.slice_max_m},
+      {"trees.classify_posts", &o.trees.trunks.classify_posts},
+      {"trees.row_gap_m", &o.trees.layout.row_gap_m},
+      {"trees.align_gate_m", &o.trees.align.gate_m},
+      {"trees.max_shift_trees", &o.trees.max_shift_trees},
+      {"pipeline.threads", &o.pipeline.threads},
+      {"pipeline.max_point_range_m", &o.pipeline.max_point_range_m},
+      {"pipeline.map_voxel_m", &o.pipeline.map_voxel_m},
+      {"pipeline.map_max_range_m", &o.pipeline.map_max_range_m},
+      {"pipeline.count_after_reid", &o.pipeline.count_after_reid},
+      {"pipeline.position", &o.pipeline.position},
+  };
+}
+
+json OptionsToJson(const LocalizeOptions& options) {
+  LocalizeOptions copy = options;
+  json out = json::object();
+  for (const OptionRef& ref : OptionRefs(copy)) {
+    std::visit([&](auto* p) { out[ref.key] = *p; }, ref.field);
+  }
+  return out;
+}
+
+absl::Status ApplyOptionsJson(const json& values, LocalizeOptions* options) {
+  if (values.is_null()) return options->Validate();
+  if (!values.is_object()) {
+    return absl::InvalidArgumentError("job parameters must be a JSON object");
+  }
+  json flat = json::object();
+  Flatten(values, "", &flat);
+  std::vector<OptionRef> refs = OptionRefs(*options);
+  for (auto it = flat.begin(); it != flat.end(); ++it) {
+    const OptionRef* ref = nullptr;
+    for (const OptionRef& r : refs) {
+      if (r.key == it.key()) ref = &r;
+    }
+    if (ref == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat("unknown parameter ", it.key()));
+    }
+    if (absl::Status s = Assign(it.key(), it.value(), *ref); !s.ok()) return s;
+  }
+  return options->Validate();
+}
+
+}  // namespace orchard::localize

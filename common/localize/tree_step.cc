@@ -1,0 +1,137 @@
+#include "localize/tree_step.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/base/status_macros.h"
+#include "trees/layout_alignment.h"
+#include "trees/tree_assignment.h"
+#include "trees/trunk_detection.h"
+
+namespace orchard::localize {
+namespace {
+
+double MedianSpacing(const std::vector<trees::TreeLayoutEntry>& layout) {
+  std::vector<double> nn;
+  for (size_t i = 0; i < layout.size(); ++i) {
+    double best = 1e9;
+    for (size_t j = 0; j < layout.size(); ++j) {
+      if (i == j) continue;
+      best = std::min(best, (layout[i].position - layout[j].position).head<2>().norm());
+    }
+    if (best < 1e9) nn.push_back(best);
+  }
+  if (nn.empty()) return 1.0;
+  std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+  return nn[nn.size() / 2];
+}
+
+std::vector<trees::TreeLayoutEntry> Moved(const std::vector<trees::TreeLayoutEntry>& layout,
+                                          const Eigen::Vector2d& pivot, double yaw,
+                                          const Eigen::Vector2d& shift) {
+  const Eigen::Rotation2Dd r(yaw);
+  std::vector<trees::TreeLayoutEntry> out = layout;
+  for (trees::TreeLayoutEntry& t : out) {
+    const Eigen::Vector2d p = r * (t.position.head<2>() - pivot) + pivot + shift;
+    t.position.head<2>() = p;
+  }
+  return out;
+}
+
+// ICP from identity locks on a neighbour tree when the layout is off by more than half a
+// spacing (sessions start metres apart): try whole-tree shifts along the row and a few yaws,
+// keep the fit with the most matched trees, then the smallest residual.
+absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
+    const std::vector<trees::TreeLayoutEntry>& layout, const std::vector<Eigen::Vector3d>& trunks,
+    const trees::AlignOptions& options, int max_shift_trees) {
+  std::vector<Eigen::Vector3d> positions;
+  Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
+  for (const auto& t : layout) {
+    positions.push_back(t.position);
+    pivot += t.position.head<2>();
+  }
+  pivot /= static_cast<double>(layout.size());
+  const Eigen::Vector2d along = trees::AlongRowDirection(positions);
+  const double spacing = MedianSpacing(layout);
+  std::optional<trees::LayoutAlignment> best;
+  for (int k = -max_shift_trees; k <= max_shift_trees; ++k) {
+    for (double yaw_deg : {0.0, -5.0, 5.0, -10.0, 10.0}) {
+      const std::vector<trees::TreeLayoutEntry> start =
+          Moved(layout, pivot, yaw_deg * M_PI / 180.0, along * (k * spacing));
+      absl::StatusOr<trees::LayoutAlignment> fit =
+          trees::AlignLayoutToTrunks(start, trunks, options);
+      if (!fit.ok()) continue;
+      if (!best || fit->matches > best->matches ||
+          (fit->matches == best->matches && fit->rms_m < best->rms_m - 1e-4)) {
+        best = std::move(*fit);
+      }
+    }
+  }
+  if (!best) return absl::NotFoundError("the layout matches no detected trunks");
+  return *best;
+}
+
+}  // namespace
+
+absl::StatusOr<TreeStepResult> AssignFruitTrees(const LocalizeOptions& options,
+                                                const std::vector<Eigen::Vector3f>& map_points,
+                                                const TreeLayout& layout,
+                                                const std::vector<Eigen::Vector3d>& positions,
+                                                const Eigen::Vector2d& session_start) {
+  TreeStepResult r;
+  r.fruit_tree.assign(positions.size(), "");
+  std::vector<trees::TreeLayoutEntry> used;
+  bool detected = false;
+  if (!layout.trees.empty() && layout.in_session_frame) {
+    used = layout.trees;
+    r.source = "imported";
+  } else {
+    ORCHARD_ASSIGN_OR_RETURN(trees::TrunkDetection found,
+                             trees::DetectTrunks(map_points, options.trees.trunks));
+    r.trunks_detected = static_cast<int>(found.trunks.size());
+    std::vector<Eigen::Vector3d> trunks;
+    for (const trees::DetectedTrunk& t : found.trunks) trunks.push_back(t.position);
+    if (!layout.trees.empty()) {
+      absl::StatusOr<trees::LayoutAlignment> aligned =
+          AlignMultiStart(layout.trees, trunks, options.trees.align, options.trees.max_shift_trees);
+      if (aligned.ok() && aligned->matches >= std::min<int>(options.trees.align.min_matches,
+                                                            static_cast<int>(layout.trees.size()))) {
+        used = aligned->aligned;
+        r.source = "imported+aligned";
+        r.warnings.push_back(absl::StrFormat(
+            "imported layout aligned to %d of %d detected trunks (rms %.2f m, yaw %.1f deg)",
+            aligned->matches, trunks.size(), aligned->rms_m, aligned->yaw * 180.0 / M_PI));
+      } else {
+        r.warnings.push_back(absl::StrCat(
+            "the imported tree layout could not be aligned to this session's trunks (",
+            aligned.ok() ? "too few matches" : std::string(aligned.status().message()),
+            "); detected trunks are used"));
+      }
+    }
+    if (used.empty() && !trunks.empty()) {
+      trees::LayoutOptions lo = options.trees.layout;
+      lo.numbering_origin = session_start;
+      ORCHARD_ASSIGN_OR_RETURN(used, trees::LayoutFromTrunks(trunks, lo));
+      r.source = "detected";
+      detected = true;
+    }
+  }
+  if (used.empty()) {
+    r.source = "none";
+    r.warnings.push_back("no tree layout and no trunks detected: fruits have no tree");
+    return r;
+  }
+  ORCHARD_ASSIGN_OR_RETURN(std::vector<int> index,
+                           trees::AssignTrees(positions, used, options.trees.assign));
+  for (size_t i = 0; i < positions.size(); ++i) {
+    if (index[i] != trees::kUnassigned) r.fruit_tree[i] = used[index[i]].id;
+  }
+  for (const trees::TreeLayoutEntry& t : used) {
+    r.trees.push_back({t.id, t.row, t.position, detected});
+  }
+  return r;
+}
+
+}  // namespace orchard::localize

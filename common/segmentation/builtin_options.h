@@ -1,0 +1,58 @@
+#pragma once
+
+#include "absl/status/status.h"
+
+namespace orchard::segmentation {
+
+// The weight-free colour/shape segmenter's knobs. Hues are OpenCV's 0-180 scale; saturation and
+// value 0-255. Sizes are pixels of the working image (the input scaled by `work_scale`).
+struct BuiltinOptions {
+  // The input is processed at this scale (1 = full size); masks come back at full size.
+  double work_scale = 0.5;
+
+  // Red fruit: hue in [red_hue_low, 180) or [0, red_hue_high], saturation >= red_min_saturation.
+  int red_hue_low = 165;
+  int red_hue_high = 12;
+  int red_min_saturation = 90;
+
+  // Blushed, yellow and yellow-green fruit: hue in (red_hue_high, green_hue_high], which ends
+  // on the yellow side of leaf greens, saturation >= green_min_saturation (soil and wood are
+  // duller). The upper end moves with the image's own leaf hue (its median green hue) minus
+  // `reference_leaf_hue`, so a white-balance change moves fruit and leaves together; the shift
+  // is clamped to +-max_hue_shift.
+  int green_hue_high = 39;
+  int green_min_saturation = 125;
+  int reference_leaf_hue = 40;
+  // Hysteresis: pixels connected to fruit-coloured ones join them when their saturation is at
+  // least grow_min_saturation and their hue at most grow_hue_margin past the band (a fruit's
+  // shaded and blushed parts are duller than its core).
+  int grow_min_saturation = 105;
+  int grow_hue_margin = 0;
+  int max_hue_shift = 4;
+
+  // An instance's mean hue (reds counted below 0) may pass the band's upper end by at most this:
+  // a leaf whose hue sits just above the band leaves noisy pixels inside it.
+  int max_mean_hue_margin = -2;
+
+  int min_value = 40;  // darker pixels are no fruit (deep shadow)
+
+  // Shape: a fruit is a disc of radius >= min_radius_px; touching fruits are split at the
+  // distance-transform peaks (peaks nearer than peak_merge_ratio x the larger radius merge).
+  double min_radius_px = 2.5;
+  double peak_merge_ratio = 1.0;
+  // Kept only when area / (pi r^2) of the instance's own peak radius r is at most this (a long
+  // thin strip of fruit colour is an edge, not a fruit) and the fill of its bounding circle is
+  // at least min_circle_fill.
+  double max_area_to_disc = 3.0;
+  double min_circle_fill = 0.45;
+
+  // Shading: a sphere shows a smooth brightness gradient, a flat leaf hardly any. Instances
+  // whose (p90 - p10) / mean of smoothed value is below min_shading are dropped when their
+  // colour score is below strong_colour (a saturated red needs no shading evidence).
+  double min_shading = 0.2;
+  double strong_colour = 2.0;
+
+  absl::Status Validate() const;
+};
+
+}  // namespace orchard::segmentation

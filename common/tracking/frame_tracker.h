@@ -1,0 +1,72 @@
+#pragma once
+
+// Frame-to-frame tracking (METHOD B4). For each active track, its recent LiDAR points (map
+// frame) are projected into the new frame with that frame's pose; the footprint is compared
+// with each new mask, c(i,j) = 1 - IoU, and the augmented matrix [C_IoU | C_u] (C_u: one column
+// per track, every entry 1 - u) is solved with the Hungarian algorithm, so a track may stay
+// unmatched. Assigned pairs with IoU < u are not matches. Unmatched observations start tracks.
+
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "fusion/observation.h"
+#include "geometry/camera_model.h"
+#include "tracking/projected_mask.h"
+#include "tracking/track.h"
+#include "tracking/tracking_stats.h"
+
+namespace orchard::tracking {
+
+struct TrackerOptions {
+  double min_iou = 0.2;  // u
+  // Paper: a track ends when unmatched in a frame (0). Ours: it may miss this many Steps.
+  int max_missed_frames = 0;
+  // A track whose recent observations have no LiDAR points is compared by its last mask (in
+  // its own frame, unmoved); without this such a track cannot be matched.
+  bool fallback_to_mask_iou = true;
+  // The points of this many most recent observations that have points (map frame, so older
+  // ones stay valid) form the projected footprint.
+  int reference_observations = 1;
+  FootprintOptions footprint;
+
+  absl::Status Validate() const;
+};
+
+class FrameTracker {
+ public:
+  explicit FrameTracker(const TrackerOptions& options = {});
+
+  // One frame: its pose and its observations (each with `frame == view.frame`; frames strictly
+  // increasing over Steps). Masks that share a larger buffer are copied, so finished tracks
+  // hold box-sized masks only.
+  absl::Status Step(const geometry::CameraModel& camera, const fusion::CameraView& view,
+                    std::vector<fusion::Observation> observations);
+
+  // All tracks (ended and active), sorted by id, moved out; stats, views and the id counter
+  // are kept, so Steps may go on (later tracks get new ids).
+  std::vector<Track> Finish();
+
+  // Poses of the frames seen, in Step order: re-identification projects into them.
+  const std::vector<fusion::CameraView>& views() const { return views_; }
+  const TrackerStats& stats() const { return stats_; }
+  const TrackerOptions& options() const { return options_; }
+  int num_active_tracks() const { return static_cast<int>(active_.size()); }
+
+ private:
+  struct ActiveTrack {
+    Track track;
+    int missed = 0;
+  };
+
+  void StartTrack(fusion::Observation observation);
+
+  TrackerOptions options_;
+  std::vector<ActiveTrack> active_;
+  std::vector<Track> ended_;
+  std::vector<fusion::CameraView> views_;
+  TrackerStats stats_;
+  int64_t next_id_ = 0;
+};
+
+}  // namespace orchard::tracking

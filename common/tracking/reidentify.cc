@@ -1,0 +1,293 @@
+#include "tracking/reidentify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <optional>
+#include <unordered_map>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+
+namespace orchard::tracking {
+namespace {
+
+std::vector<Eigen::Vector3f> PooledPoints(const Track& track, int max_points) {
+  const int total = TotalPoints(track);
+  const int stride = std::max(1, (total + max_points - 1) / max_points);
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(total / stride + 1);
+  int k = 0;
+  for (const fusion::Observation& o : track.observations) {
+    for (const Eigen::Vector3f& p : o.points_map) {
+      if (k++ % stride == 0) points.push_back(p);
+    }
+  }
+  return points;
+}
+
+// The `count` frames of `frames` nearest in time to any frame of `others` (both sorted).
+std::vector<int64_t> NearestFrames(const std::vector<int64_t>& frames,
+                                   const std::vector<int64_t>& others, int count) {
+  std::vector<std::pair<int64_t, int64_t>> by_gap;  // (gap, frame)
+  by_gap.reserve(frames.size());
+  for (int64_t f : frames) {
+    const auto it = std::lower_bound(others.begin(), others.end(), f);
+    int64_t gap = INT64_MAX;
+    if (it != others.end()) gap = *it - f;
+    if (it != others.begin()) gap = std::min(gap, f - *std::prev(it));
+    by_gap.emplace_back(gap, f);
+  }
+  const size_t keep = std::min(by_gap.size(), static_cast<size_t>(count));
+  std::partial_sort(by_gap.begin(), by_gap.begin() + keep, by_gap.end());
+  std::vector<int64_t> nearest;
+  for (size_t i = 0; i < keep; ++i) nearest.push_back(by_gap[i].second);
+  return nearest;
+}
+
+const fusion::CameraView* FindView(absl::Span<const fusion::CameraView> views, int64_t frame) {
+  const auto it =
+      std::lower_bound(views.begin(), views.end(), frame,
+                       [](const fusion::CameraView& v, int64_t f) { return v.frame < f; });
+  return (it != views.end() && it->frame == frame) ? &*it : nullptr;
+}
+
+std::optional<double> MeanIoU(const geometry::CameraModel& camera,
+                              absl::Span<const fusion::CameraView> views,
+                              const std::vector<int64_t>& frames,
+                              const std::vector<Eigen::Vector3f>& points_a,
+                              const std::vector<Eigen::Vector3f>& points_b,
+                              const FootprintOptions& footprint) {
+  double sum = 0.0;
+  int count = 0;
+  for (int64_t frame : frames) {
+    const fusion::CameraView* view = FindView(views, frame);
+    if (view == nullptr) continue;
+    const ProjectedMask a = ProjectFootprint(camera, view->map_from_camera, points_a, footprint);
+    const ProjectedMask b = ProjectFootprint(camera, view->map_from_camera, points_b, footprint);
+    if (a.empty() && b.empty()) continue;
+    sum += MaskIoU(a.box, a.mask, a.area_px, b.box, b.mask, b.area_px);
+    ++count;
+  }
+  if (count == 0) return std::nullopt;
+  return sum / count;
+}
+
+std::vector<int64_t> ChosenFrames(const std::vector<int64_t>& frames_a,
+                                  const std::vector<int64_t>& frames_b, int per_side) {
+  std::vector<int64_t> chosen = NearestFrames(frames_a, frames_b, per_side);
+  const std::vector<int64_t> from_b = NearestFrames(frames_b, frames_a, per_side);
+  chosen.insert(chosen.end(), from_b.begin(), from_b.end());
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  return chosen;
+}
+
+// Neighbour pairs (i < j) within `radius`, from a hash grid of cell size `radius`.
+std::vector<std::pair<int, int>> NeighbourPairs(
+    const std::vector<std::optional<Eigen::Vector3d>>& positions, double radius) {
+  auto cell_of = [radius](const Eigen::Vector3d& p) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / radius)),
+                           static_cast<int>(std::floor(p.y() / radius)),
+                           static_cast<int>(std::floor(p.z() / radius)));
+  };
+  auto key_of = [](const Eigen::Vector3i& c) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(c.x())) * 73856093ULL) ^
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.y())) * 19349663ULL << 21) ^
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.z())) * 83492791ULL << 42);
+  };
+  struct Cell {
+    Eigen::Vector3i index;
+    std::vector<int> members;
+  };
+  std::unordered_map<uint64_t, std::vector<Cell>> grid;
+  auto find_cell = [&](const Eigen::Vector3i& index) -> Cell* {
+    const auto it = grid.find(key_of(index));
+    if (it == grid.end()) return nullptr;
+    for (Cell& cell : it->second) {
+      if (cell.index == index) return &cell;
+    }
+    return nullptr;
+  };
+
+  std::vector<std::pair<int, int>> pairs;
+  const double radius2 = radius * radius;
+  for (int i = 0; i < static_cast<int>(positions.size()); ++i) {
+    if (!positions[i]) continue;
+    const Eigen::Vector3i center = cell_of(*positions[i]);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Cell* cell = find_cell(center + Eigen::Vector3i(dx, dy, dz));
+          if (cell == nullptr) continue;
+          for (int j : cell->members) {
+            if ((*positions[i] - *positions[j]).squaredNorm() <= radius2) {
+              pairs.emplace_back(j, i);
+            }
+          }
+        }
+      }
+    }
+    Cell* cell = find_cell(center);
+    if (cell == nullptr) {
+      grid[key_of(center)].push_back({center, {i}});
+    } else {
+      cell->members.push_back(i);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+int FindRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+std::vector<int64_t> MergedFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b) {
+  std::vector<int64_t> merged;
+  merged.reserve(a.size() + b.size());
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(merged));
+  return merged;
+}
+
+}  // namespace
+
+absl::Status ReidOptions::Validate() const {
+  if (!(max_distance_m > 0.0) || !std::isfinite(max_distance_m)) {
+    return absl::InvalidArgumentError("re-id max_distance_m must be positive and finite");
+  }
+  if (!(min_iou >= 0.0 && min_iou < 1.0)) {
+    return absl::InvalidArgumentError("re-id min_iou must be in [0, 1)");
+  }
+  if (views_per_side < 1) return absl::InvalidArgumentError("re-id views_per_side must be >= 1");
+  if (max_points_per_track < 1) {
+    return absl::InvalidArgumentError("re-id max_points_per_track must be >= 1");
+  }
+  return footprint.Validate();
+}
+
+std::optional<double> ReidIoU(const geometry::CameraModel& camera,
+                              absl::Span<const fusion::CameraView> views, const Track& a,
+                              const Track& b, const ReidOptions& options) {
+  const std::vector<int64_t> frames =
+      ChosenFrames(FrameSet(a), FrameSet(b), options.views_per_side);
+  return MeanIoU(camera, views, frames, PooledPoints(a, options.max_points_per_track),
+                 PooledPoints(b, options.max_points_per_track), options.footprint);
+}
+
+absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
+                                      absl::Span<const fusion::CameraView> views,
+                                      std::vector<Track> tracks, const ReidOptions& options,
+                                      absl::Span<const Eigen::Vector3d> positions) {
+  ORCHARD_RETURN_IF_ERROR(options.Validate());
+  ORCHARD_RETURN_IF_ERROR(camera.Validate());
+  if (!positions.empty() && positions.size() != tracks.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("re-id got ", positions.size(), " positions for ", tracks.size(), " tracks"));
+  }
+  for (size_t k = 1; k < views.size(); ++k) {
+    if (views[k].frame <= views[k - 1].frame) {
+      return absl::InvalidArgumentError("re-id views must be sorted by frame, without repeats");
+    }
+  }
+  ReidResult result;
+  ReidReport& report = result.report;
+  const int n = static_cast<int>(tracks.size());
+  report.tracks_in = n;
+  if (!options.enabled || n < 2) {
+    result.tracks = std::move(tracks);
+    report.tracks_out = static_cast<int64_t>(result.tracks.size());
+    return result;
+  }
+
+  std::vector<std::optional<Eigen::Vector3d>> track_positions(n);
+  std::vector<std::vector<int64_t>> frames(n);
+  for (int i = 0; i < n; ++i) {
+    track_positions[i] =
+        positions.empty() ? MeanCentroid(tracks[i]) : std::optional<Eigen::Vector3d>(positions[i]);
+    if (!track_positions[i] || TotalPoints(tracks[i]) == 0) {
+      track_positions[i].reset();
+      ++report.tracks_without_position;
+    }
+    frames[i] = FrameSet(tracks[i]);
+  }
+
+  // Condition (2) first (cheap), then condition (1) by projection.
+  struct Candidate {
+    int a = 0;
+    int b = 0;
+    double iou = 0.0;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<std::optional<std::vector<Eigen::Vector3f>>> points(n);
+  auto points_of = [&](int i) -> const std::vector<Eigen::Vector3f>& {
+    if (!points[i]) points[i] = PooledPoints(tracks[i], options.max_points_per_track);
+    return *points[i];
+  };
+  for (const auto& [a, b] : NeighbourPairs(track_positions, options.max_distance_m)) {
+    ++report.pairs_within_distance;
+    if (!DisjointFrames(frames[a], frames[b])) {
+      ++report.pairs_sharing_frames;
+      continue;
+    }
+    ++report.pairs_tested;
+    const std::optional<double> iou =
+        MeanIoU(camera, views, ChosenFrames(frames[a], frames[b], options.views_per_side),
+                points_of(a), points_of(b), options.footprint);
+    if (!iou || *iou <= options.min_iou) continue;
+    ++report.pairs_above_iou;
+    candidates.push_back({a, b, *iou});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.iou > y.iou; });
+
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::vector<int64_t>> root_frames = frames;
+  std::vector<int64_t> root_id(n);
+  for (int i = 0; i < n; ++i) root_id[i] = tracks[i].id;
+  for (const Candidate& c : candidates) {
+    int ra = FindRoot(parent, c.a);
+    int rb = FindRoot(parent, c.b);
+    if (ra == rb) continue;
+    if (!DisjointFrames(root_frames[ra], root_frames[rb])) {
+      ++report.merges_blocked_by_frames;
+      continue;
+    }
+    if (root_id[rb] < root_id[ra]) std::swap(ra, rb);
+    report.merged.emplace_back(root_id[ra], root_id[rb]);
+    ++report.merges;
+    parent[rb] = ra;
+    root_frames[ra] = MergedFrames(root_frames[ra], root_frames[rb]);
+    root_frames[rb].clear();
+    root_frames[rb].shrink_to_fit();
+  }
+
+  std::vector<int> output_of_root(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const int root = FindRoot(parent, i);
+    if (output_of_root[root] < 0) {
+      output_of_root[root] = static_cast<int>(result.tracks.size());
+      result.tracks.emplace_back();
+      result.tracks.back().id = root_id[root];
+    }
+    std::vector<fusion::Observation>& into = result.tracks[output_of_root[root]].observations;
+    for (fusion::Observation& o : tracks[i].observations) into.push_back(std::move(o));
+  }
+  for (Track& track : result.tracks) {
+    std::stable_sort(track.observations.begin(), track.observations.end(),
+                     [](const fusion::Observation& x, const fusion::Observation& y) {
+                       return x.frame < y.frame;
+                     });
+  }
+  report.tracks_out = static_cast<int64_t>(result.tracks.size());
+  return result;
+}
+
+}  // namespace orchard::tracking

@@ -1,0 +1,61 @@
+#include "tracking/track.h"
+
+#include <algorithm>
+
+namespace orchard::tracking {
+
+std::vector<int64_t> FrameSet(const Track& track) {
+  std::vector<int64_t> frames;
+  frames.reserve(track.observations.size());
+  for (const fusion::Observation& o : track.observations) frames.push_back(o.frame);
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return frames;
+}
+
+int LongestConsecutiveRun(const Track& track) {
+  const std::vector<int64_t> frames = FrameSet(track);
+  int longest = 0;
+  int run = 0;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    run = (i > 0 && frames[i] == frames[i - 1] + 1) ? run + 1 : 1;
+    longest = std::max(longest, run);
+  }
+  return longest;
+}
+
+std::optional<Eigen::Vector3d> MeanCentroid(const Track& track) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const fusion::Observation& o : track.observations) {
+    if (!o.HasPoints()) continue;
+    sum += o.centroid_map;
+    ++count;
+  }
+  if (count == 0) return std::nullopt;
+  return sum / count;
+}
+
+int TotalPoints(const Track& track) {
+  int total = 0;
+  for (const fusion::Observation& o : track.observations) {
+    total += static_cast<int>(o.points_map.size());
+  }
+  return total;
+}
+
+bool DisjointFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b) {
+  auto i = a.begin();
+  auto j = b.begin();
+  while (i != a.end() && j != b.end()) {
+    if (*i == *j) return false;
+    if (*i < *j) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return true;
+}
+
+}  // namespace orchard::tracking

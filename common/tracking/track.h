@@ -1,0 +1,33 @@
+#pragma once
+
+// A track: the observations of one fruit linked across the frames of one session.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "fusion/observation.h"
+
+namespace orchard::tracking {
+
+struct Track {
+  int64_t id = 0;
+  std::vector<fusion::Observation> observations;  // sorted by frame, at most one per frame
+
+  bool empty() const { return observations.empty(); }
+  int64_t first_frame() const { return observations.front().frame; }
+  int64_t last_frame() const { return observations.back().frame; }
+};
+
+// Sorted frame numbers of the track's observations.
+std::vector<int64_t> FrameSet(const Track& track);
+// The longest run of consecutive frame numbers (f, f+1, ...); 0 for an empty track.
+int LongestConsecutiveRun(const Track& track);
+// Mean of the centroids of the observations that have points; nullopt when none has.
+std::optional<Eigen::Vector3d> MeanCentroid(const Track& track);
+int TotalPoints(const Track& track);
+// Whether two sorted frame lists share no frame.
+bool DisjointFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b);
+
+}  // namespace orchard::tracking

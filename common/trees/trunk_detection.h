@@ -1,0 +1,79 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace orchard::trees {
+
+struct TrunkOptions {
+  // Ground: a low percentile of z in each cell; cells with fewer than ground_min_points pool
+  // their 8 neighbours; still fewer: the median ground of all cells.
+  double ground_cell_m = 0.5;
+  double ground_percentile = 0.05;
+  int ground_min_points = 20;
+  // The slice above the ground that cuts trunks and posts below the canopy (lowest leaves at
+  // about 0.5 m in the simulator).
+  double slice_min_m = 0.2;
+  double slice_max_m = 0.45;
+  // Euclidean clustering of the slice points in x-y (PCL, kd-tree).
+  double cluster_tolerance_m = 0.06;
+  int min_cluster_points = 8;
+  int max_cluster_points = 20000;
+  // A trunk: vertical (its points span this share of the slice height), narrow.
+  double min_height_fraction = 0.6;
+  double min_radius_m = 0.02;
+  double max_radius_m = 0.10;
+  double max_extent_m = 0.30;
+  // Posts versus trunks: a trunk carries a canopy that starts right above it. Points in a low
+  // canopy band above the ground within canopy_radius_m of the axis (beyond
+  // canopy_inner_radius_m, the pole itself) are counted; a candidate with fewer than
+  // post_canopy_ratio x the candidates' median, or fewer than min_canopy_points, is a post.
+  // In the simulator posts stand between trees and at the row ends, 5 cm in radius like the
+  // trunks (so the diameter does not tell them apart), and the spindle canopy is narrow at its
+  // base (0.29-0.43 m radius from 0.6 to 0.8 m): the gap above a post is empty there, while
+  // higher up the canopies of neighbouring trees meet above it.
+  bool classify_posts = true;
+  double canopy_band_min_m = 0.5;
+  double canopy_band_max_m = 0.8;
+  double canopy_radius_m = 0.3;
+  double canopy_inner_radius_m = 0.1;
+  double post_canopy_ratio = 0.3;
+  int min_canopy_points = 10;
+  // Second cue: trees stand on a regular lattice along their row (spacing: the median gap of
+  // consecutive candidates), posts between them. A candidate more than lattice_tolerance x the
+  // spacing off the row's lattice (phase: circular mean over its candidates) is a post. Rows
+  // (split at row_gap_m across) with fewer than 4 candidates skip this cue.
+  bool lattice_posts = true;
+  double lattice_tolerance = 0.25;
+  double row_gap_m = 1.5;
+
+  absl::Status Validate() const;
+};
+
+struct DetectedTrunk {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // axis at ground height, map frame
+  double radius_m = 0.0;
+  int points = 0;         // slice points of its cluster
+  int canopy_points = 0;  // in the canopy band around it
+  bool is_post = false;
+  bool off_lattice = false;
+};
+
+struct TrunkDetection {
+  std::vector<DetectedTrunk> trunks;
+  std::vector<DetectedTrunk> posts;
+  int slice_points = 0;
+  int clusters = 0;
+  int rejected_clusters = 0;  // not vertical, too wide, or radius out of range
+  double ground_z_median = 0.0;
+};
+
+// Trunks (and trellis posts, apart) in a voxel-downsampled accumulated LiDAR map (map frame,
+// z up). An empty map gives an empty detection. Errors: invalid options.
+absl::StatusOr<TrunkDetection> DetectTrunks(const std::vector<Eigen::Vector3f>& map_points,
+                                            const TrunkOptions& options = {});
+
+}  // namespace orchard::trees

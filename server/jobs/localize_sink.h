@@ -1,0 +1,59 @@
+#pragma once
+
+// Adapter from the bag frame source to the session localizer: decoded messages in, the rig
+// (intrinsics from CameraInfo, extrinsics from /tf_static, else the configured calibration)
+// resolved before the first frame.
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "geometry/rig_calibration.h"
+#include "localize/localizer.h"
+#include "server/bag/frame_source.h"
+
+namespace orchard::jobs {
+
+struct RigFrames {
+  std::string body = "body";
+  std::string camera = "camera";
+  std::string lidar = "os_sensor";
+};
+
+class LocalizeSink : public bag::SensorSink {
+ public:
+  // `fallback`: a calibration file's rig, used for what the bags do not carry.
+  // `on_frame`: called after each delivered frame (progress, cancellation); its error stops.
+  LocalizeSink(localize::SessionLocalizer* localizer,
+               std::optional<geometry::RigCalibration> fallback,
+               std::function<absl::Status(double stamp_s)> on_frame, RigFrames frames = {});
+
+  absl::Status OnCameraModel(const geometry::CameraModel& camera, double stamp_s) override;
+  absl::Status OnStaticTransform(const std::string& parent, const std::string& child,
+                                 const geometry::Pose& parent_from_child) override;
+  absl::Status OnPose(const fusion::PoseSample& pose) override;
+  absl::Status OnScan(fusion::LidarScan scan) override;
+  absl::Status OnFrame(fusion::CameraFrame frame) override;
+
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  // Where the rig came from ("bag" / "calibration file" per part), once resolved.
+  const std::string& rig_source() const { return rig_source_; }
+
+ private:
+  absl::Status ResolveRig(double stamp_s);
+  std::optional<geometry::Pose> Lookup(const std::string& from, const std::string& to) const;
+
+  localize::SessionLocalizer* localizer_;
+  std::optional<geometry::RigCalibration> fallback_;
+  std::function<absl::Status(double)> on_frame_;
+  RigFrames frames_;
+  std::optional<geometry::CameraModel> camera_;
+  std::map<std::pair<std::string, std::string>, geometry::Pose> transforms_;  // parent_from_child
+  bool rig_set_ = false;
+  std::string rig_source_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace orchard::jobs

@@ -1,0 +1,9 @@
+add_executable(fusion_test
+  fuse_frame_test.cc
+  point_window_test.cc
+  projection_test.cc
+  trajectory_test.cc
+  voxel_map_test.cc)
+target_link_libraries(fusion_test PRIVATE orchard_fusion GTest::gtest GTest::gtest_main)
+orchard_warnings(fusion_test)
+gtest_discover_tests(fusion_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fusion)

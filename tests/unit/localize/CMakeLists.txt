@@ -1,0 +1,5 @@
+add_executable(localize_test localizer_test.cc synthetic_scene.cc)
+target_include_directories(localize_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(localize_test PRIVATE orchard_localize GTest::gtest GTest::gtest_main)
+orchard_warnings(localize_test)
+gtest_discover_tests(localize_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS localize)

@@ -1,0 +1,142 @@
+#include "localize/localizer.h"
+
+#include <gtest/gtest.h>
+
+#include "localize/options_table.h"
+#include "tests/unit/localize/synthetic_scene.h"
+
+namespace orchard::localize {
+namespace {
+
+using testing::MakeScene;
+using testing::SyntheticScene;
+
+LocalizeOptions MaskOptions() {
+  LocalizeOptions o;
+  o.segmentation.backend = "masks";
+  o.pipeline.threads = 1;
+  return o;
+}
+
+// Each true fruit's nearest estimate, or -1 when none is within 5 cm.
+std::vector<int> MatchFruits(const SyntheticScene& scene, const LocalizeResult& result) {
+  std::vector<int> match;
+  for (const testing::SceneFruit& f : scene.fruits) {
+    int best = -1;
+    double best_d = 0.05;
+    for (size_t i = 0; i < result.fruits.size(); ++i) {
+      const double d = (result.fruits[i].position - f.center).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(i);
+      }
+    }
+    match.push_back(best);
+  }
+  return match;
+}
+
+TEST(SessionLocalizerTest, CountsLocatesAndSizesEverySphere) {
+  const SyntheticScene scene = MakeScene();
+  auto localizer = SessionLocalizer::Create(MaskOptions());
+  ASSERT_TRUE(localizer.ok()) << localizer.status();
+  ASSERT_TRUE(testing::Feed(scene, localizer->get()).ok());
+  std::vector<std::string> stages;
+  auto result = (*localizer)->Finish([&](const std::string& s, double) {
+    stages.push_back(s);
+    return absl::OkStatus();
+  });
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->summary.frames_processed, static_cast<int64_t>(scene.frames.size()));
+  EXPECT_EQ(result->fruits.size(), scene.fruits.size()) << result->summary.BriefReport();
+  const std::vector<int> match = MatchFruits(scene, *result);
+  for (size_t i = 0; i < scene.fruits.size(); ++i) {
+    ASSERT_GE(match[i], 0) << "fruit " << i << " not found";
+    const LocalizedFruit& f = result->fruits[match[i]];
+    EXPECT_LT((f.position - scene.fruits[i].center).norm(), 0.015) << "fruit " << i;
+    ASSERT_TRUE(f.diameter_m.has_value()) << "fruit " << i;
+    EXPECT_NEAR(*f.diameter_m, 2 * scene.fruits[i].radius, 0.006) << "fruit " << i;
+    EXPECT_GE(f.observations.size(), 4u);
+  }
+  EXPECT_FALSE(stages.empty());
+  EXPECT_GT(result->summary.stage_seconds.count("refine"), 0u);
+}
+
+TEST(SessionLocalizerTest, WithoutDepthGatingTheWallPullsFruitsBack) {
+  const SyntheticScene scene = MakeScene();
+  LocalizeOptions o = MaskOptions();
+  o.fusion.depth_gating = false;
+  o.pipeline.position = "centroid";
+  o.refinement.enabled = false;
+  auto localizer = SessionLocalizer::Create(o);
+  ASSERT_TRUE(localizer.ok());
+  ASSERT_TRUE(testing::Feed(scene, localizer->get()).ok());
+  auto result = (*localizer)->Finish();
+  ASSERT_TRUE(result.ok()) << result.status();
+  // Mask edges leak onto the wall behind: with every point in the mask, centroids move back.
+  double mean_z_error = 0;
+  int n = 0;
+  for (const testing::SceneFruit& f : scene.fruits) {
+    for (const LocalizedFruit& e : result->fruits) {
+      if ((e.position.head<2>() - f.center.head<2>()).norm() < 0.03) {
+        mean_z_error += e.position.z() - f.center.z();
+        ++n;
+      }
+    }
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_GT(mean_z_error / n, 0.0);
+}
+
+TEST(SessionLocalizerTest, NoFramesIsAnError) {
+  auto localizer = SessionLocalizer::Create(MaskOptions());
+  ASSERT_TRUE(localizer.ok());
+  auto result = (*localizer)->Finish();
+  EXPECT_FALSE(result.ok());
+}
+
+TEST(SessionLocalizerTest, FramesBeforeCalibrationAreSkippedAndCounted) {
+  const SyntheticScene scene = MakeScene();
+  auto localizer = SessionLocalizer::Create(MaskOptions());
+  ASSERT_TRUE(localizer.ok());
+  ASSERT_TRUE((*localizer)->AddFrame(scene.frames[0]).ok());
+  ASSERT_TRUE(testing::Feed(scene, localizer->get()).ok());
+  auto result = (*localizer)->Finish();
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->summary.frames_skipped.at("no camera calibration yet"), 1);
+}
+
+TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
+  LocalizeOptions o;
+  nlohmann::json params = {{"fusion.depth_gating", false}, {"reid", {{"min_iou", 0.4}}}};
+  ASSERT_TRUE(ApplyOptionsJson(params, &o).ok());
+  EXPECT_FALSE(o.fusion.depth_gating);
+  EXPECT_DOUBLE_EQ(o.reid.min_iou, 0.4);
+  const nlohmann::json back = OptionsToJson(o);
+  EXPECT_EQ(back["fusion.depth_gating"], false);
+  EXPECT_EQ(back["reid.min_iou"], 0.4);
+  EXPECT_EQ(back["fusion.window_s"], 1.5);
+  EXPECT_EQ(back["tracking.min_iou"], 0.2);
+  EXPECT_EQ(back["count.min_consecutive_frames"], 3);
+  EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
+  EXPECT_EQ(back["reid.max_distance_m"], 0.10);
+}
+
+TEST(OptionsTableTest, UnknownKeysAndWrongTypesNameTheKey) {
+  LocalizeOptions o;
+  absl::Status s = ApplyOptionsJson({{"fusion.depth_gatin", true}}, &o);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("fusion.depth_gatin"), std::string::npos);
+  s = ApplyOptionsJson({{"tracking.min_iou", "high"}}, &o);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("tracking.min_iou"), std::string::npos);
+  s = ApplyOptionsJson({{"count.min_consecutive_frames", 2.5}}, &o);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  s = ApplyOptionsJson({{"tracking.min_iou", -1.0}}, &o);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  s = ApplyOptionsJson(nlohmann::json::array(), &o);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace orchard::localize

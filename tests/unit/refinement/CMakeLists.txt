@@ -1,0 +1,4 @@
+add_executable(refinement_test reprojection_refinement_test.cc)
+target_link_libraries(refinement_test PRIVATE orchard_refinement GTest::gtest GTest::gtest_main)
+orchard_warnings(refinement_test)
+gtest_discover_tests(refinement_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS refinement)

@@ -1,0 +1,135 @@
+#include "segmentation/builtin_segmenter.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+namespace orchard::segmentation {
+namespace {
+
+// A canopy of overlapping flat leaf ellipses in leaf greens, with pixel noise (BGR).
+cv::Mat Leaves(cv::Size size, unsigned seed) {
+  static const cv::Vec3b kGreens[] = {
+      {66, 138, 89}, {77, 153, 110}, {59, 120, 77}, {84, 161, 125}, {89, 148, 97}};
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  cv::Mat image(size, CV_8UC3, cv::Scalar(40, 70, 45));
+  for (int i = 0; i < size.area() / 150; ++i) {
+    const cv::Point centre(static_cast<int>(u(rng) * size.width),
+                           static_cast<int>(u(rng) * size.height));
+    const cv::Size axes(static_cast<int>(8 + 10 * u(rng)), static_cast<int>(4 + 8 * u(rng)));
+    const double brightness = 0.6 + 0.6 * u(rng);
+    const cv::Vec3b g = kGreens[static_cast<int>(u(rng) * 5) % 5];
+    cv::ellipse(image, centre, axes, 180 * u(rng), 0, 360,
+                cv::Scalar(std::min(255.0, g[0] * brightness), std::min(255.0, g[1] * brightness),
+                           std::min(255.0, g[2] * brightness)),
+                cv::FILLED);
+  }
+  cv::Mat noise(size, CV_8UC3);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(4));
+  cv::Mat noisy;
+  cv::add(image, noise, noisy, cv::noArray(), CV_8UC3);
+  return noisy;
+}
+
+// A sphere of colour `bgr` lit from the upper left, with a specular highlight.
+void DrawFruit(cv::Mat& image, cv::Point centre, int radius, cv::Vec3d bgr) {
+  for (int y = -radius; y <= radius; ++y) {
+    for (int x = -radius; x <= radius; ++x) {
+      const double r2 = (x * x + y * y) / static_cast<double>(radius * radius);
+      if (r2 > 1.0) continue;
+      const double nz = std::sqrt(1.0 - r2);
+      const double lambert = std::max(0.0, (-0.5 * x / radius - 0.5 * y / radius + 0.7 * nz));
+      const double shade = 0.45 + 0.65 * lambert;
+      const cv::Point p = centre + cv::Point(x, y);
+      if (!cv::Rect(0, 0, image.cols, image.rows).contains(p)) continue;
+      cv::Vec3b& px = image.at<cv::Vec3b>(p);
+      for (int c = 0; c < 3; ++c) px[c] = cv::saturate_cast<uint8_t>(bgr[c] * shade);
+    }
+  }
+  cv::circle(image, centre + cv::Point(-radius / 3, -radius / 3), std::max(1, radius / 6),
+             cv::Scalar(235, 240, 240), cv::FILLED);
+}
+
+double IoU(const Instance& inst, cv::Point centre, int radius, cv::Size size) {
+  cv::Mat truth = cv::Mat::zeros(size, CV_8UC1);
+  cv::circle(truth, centre, radius, cv::Scalar(255), cv::FILLED);
+  cv::Mat found = cv::Mat::zeros(size, CV_8UC1);
+  inst.mask.copyTo(found(inst.box));
+  return cv::countNonZero(truth & found) / static_cast<double>(cv::countNonZero(truth | found));
+}
+
+const Instance* Best(const std::vector<Instance>& found, cv::Point centre, int radius,
+                     cv::Size size, double& iou) {
+  const Instance* best = nullptr;
+  iou = 0.0;
+  for (const Instance& inst : found) {
+    const double v = IoU(inst, centre, radius, size);
+    if (v > iou) {
+      iou = v;
+      best = &inst;
+    }
+  }
+  return best;
+}
+
+BuiltinSegmenter Segmenter() { return BuiltinSegmenter(BuiltinOptions(), 12); }
+
+TEST(BuiltinSegmenter, FindsRedAndYellowGreenFruitOnLeaves) {
+  cv::Mat image = Leaves(cv::Size(400, 300), 1);
+  const cv::Point red(100, 150), green(280, 120);
+  DrawFruit(image, red, 18, cv::Vec3d(40, 35, 190));     // BGR: a red apple
+  DrawFruit(image, green, 16, cv::Vec3d(70, 190, 170));  // a yellow-green apple
+  absl::StatusOr<std::vector<Instance>> found = Segmenter().Segment(image);
+  ASSERT_TRUE(found.ok()) << found.status();
+  double iou = 0.0;
+  ASSERT_NE(Best(*found, red, 18, image.size(), iou), nullptr);
+  EXPECT_GE(iou, 0.7);
+  ASSERT_NE(Best(*found, green, 16, image.size(), iou), nullptr);
+  EXPECT_GE(iou, 0.7);
+  EXPECT_EQ(found->size(), 2u);
+  for (const Instance& inst : *found) {
+    EXPECT_EQ(inst.mask.size(), inst.box.size());
+    EXPECT_EQ(cv::countNonZero(inst.mask), inst.area_px);
+    EXPECT_GT(inst.score, 0.0f);
+    EXPECT_LE(inst.score, 1.0f);
+  }
+}
+
+TEST(BuiltinSegmenter, PlainLeavesGiveNothing) {
+  for (unsigned seed : {2u, 3u, 4u}) {
+    absl::StatusOr<std::vector<Instance>> found =
+        Segmenter().Segment(Leaves(cv::Size(400, 300), seed));
+    ASSERT_TRUE(found.ok());
+    EXPECT_TRUE(found->empty()) << "seed " << seed << ": " << found->size() << " instances";
+  }
+}
+
+TEST(BuiltinSegmenter, SplitsTwoTouchingFruits) {
+  cv::Mat image = Leaves(cv::Size(300, 200), 5);
+  DrawFruit(image, cv::Point(120, 100), 20, cv::Vec3d(40, 35, 190));
+  DrawFruit(image, cv::Point(157, 104), 19, cv::Vec3d(45, 40, 180));
+  absl::StatusOr<std::vector<Instance>> found = Segmenter().Segment(image);
+  ASSERT_TRUE(found.ok());
+  ASSERT_EQ(found->size(), 2u);
+  double iou = 0.0;
+  EXPECT_NE(Best(*found, cv::Point(120, 100), 20, image.size(), iou), nullptr);
+  EXPECT_GE(iou, 0.6);
+  EXPECT_NE(Best(*found, cv::Point(157, 104), 19, image.size(), iou), nullptr);
+  EXPECT_GE(iou, 0.6);
+}
+
+TEST(BuiltinSegmenter, RejectsNonColourImages) {
+  EXPECT_EQ(Segmenter().Segment(cv::Mat::zeros(10, 10, CV_8UC1)).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  absl::StatusOr<std::vector<Instance>> empty =
+      Segmenter().Segment(cv::Mat::zeros(50, 50, CV_8UC3));
+  ASSERT_TRUE(empty.ok());
+  EXPECT_TRUE(empty->empty());
+}
+
+}  // namespace
+}  // namespace orchard::segmentation

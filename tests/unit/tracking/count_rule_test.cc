@@ -1,0 +1,60 @@
+#include "tracking/count_rule.h"
+
+#include <gtest/gtest.h>
+
+namespace orchard::tracking {
+namespace {
+
+Track TrackWithFrames(int64_t id, const std::vector<int64_t>& frames) {
+  Track track;
+  track.id = id;
+  for (int64_t f : frames) {
+    fusion::Observation o;
+    o.frame = f;
+    track.observations.push_back(o);
+  }
+  return track;
+}
+
+TEST(TrackTest, FrameSetAndLongestRun) {
+  const Track track = TrackWithFrames(1, {2, 3, 4, 7, 8, 9, 10, 12});
+  EXPECT_EQ(FrameSet(track), (std::vector<int64_t>{2, 3, 4, 7, 8, 9, 10, 12}));
+  EXPECT_EQ(LongestConsecutiveRun(track), 4);
+  EXPECT_EQ(LongestConsecutiveRun(Track{}), 0);
+  EXPECT_EQ(LongestConsecutiveRun(TrackWithFrames(2, {5})), 1);
+  EXPECT_TRUE(DisjointFrames({1, 3, 5}, {2, 4, 6}));
+  EXPECT_FALSE(DisjointFrames({1, 3, 5}, {0, 5}));
+  EXPECT_TRUE(DisjointFrames({}, {1}));
+}
+
+TEST(CountRuleTest, MoreThanThreeConsecutiveFrames) {
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 3})));
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4})));
+  // Five frames but at most three in a row.
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 4, 5, 6})));
+  CountRuleOptions options;
+  options.min_consecutive_frames = 1;
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {4, 5}), options));
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {4, 6, 8}), options));
+}
+
+TEST(CountRuleTest, SplitKeepsOrderAndReports) {
+  std::vector<Track> tracks = {TrackWithFrames(10, {0, 1, 2, 3, 4}), TrackWithFrames(11, {3}),
+                               TrackWithFrames(12, {5, 6, 7, 8}), TrackWithFrames(13, {1, 2})};
+  const absl::StatusOr<CountSplit> split = ApplyCountRule(std::move(tracks));
+  ASSERT_TRUE(split.ok());
+  ASSERT_EQ(split->counted.size(), 2u);
+  EXPECT_EQ(split->counted[0].id, 10);
+  EXPECT_EQ(split->counted[1].id, 12);
+  ASSERT_EQ(split->dropped.size(), 2u);
+  EXPECT_EQ(split->dropped[0].id, 11);
+  EXPECT_EQ(split->report.tracks_in, 4);
+  EXPECT_EQ(split->report.counted, 2);
+  EXPECT_EQ(split->report.dropped, 2);
+  CountRuleOptions bad;
+  bad.min_consecutive_frames = -1;
+  EXPECT_FALSE(ApplyCountRule({}, bad).ok());
+}
+
+}  // namespace
+}  // namespace orchard::tracking
