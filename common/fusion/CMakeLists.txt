@@ -1,6 +1,7 @@
 add_library(orchard_fusion
   fuse_frame.cc
   point_window.cc
+  pose_corrector.cc
   projection.cc
   trajectory.cc
   voxel_map.cc)

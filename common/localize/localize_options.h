@@ -42,6 +42,8 @@ struct PipelineOptions {
   double map_voxel_m = 0.05;
   // Points of the map farther than this from the LiDAR are not mapped (ground far away).
   double map_max_range_m = 6.0;
+  // Every n-th scan goes into the map (trunks need coverage, not every sweep).
+  int map_every_n_scans = 4;
   // (ours) Re-identification before the count rule, so a fruit lost and re-tracked counts when
   // its merged track passes the rule; false: the METHOD.md order (count rule, then re-id).
   bool count_after_reid = true;

@@ -179,9 +179,10 @@ class SessionLocalizer::Impl {
       } else if (!added.ok()) {
         return added.status();
       } else {
-        ++summary_.scans_used;
-        const fusion::PointCloud cropped = CropForMap(*added, scan.stamp_s);
-        map_.Add(cropped.view());
+        if (summary_.scans_used++ % options_.pipeline.map_every_n_scans == 0) {
+          const fusion::PointCloud cropped = CropForMap(*added, scan.stamp_s);
+          map_.Add(cropped.view());
+        }
       }
       pending_scans_.pop_front();
     }

@@ -100,6 +100,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.max_point_range_m", &o.pipeline.max_point_range_m},
       {"pipeline.map_voxel_m", &o.pipeline.map_voxel_m},
       {"pipeline.map_max_range_m", &o.pipeline.map_max_range_m},
+      {"pipeline.map_every_n_scans", &o.pipeline.map_every_n_scans},
       {"pipeline.count_after_reid", &o.pipeline.count_after_reid},
       {"pipeline.position", &o.pipeline.position},
   };

@@ -23,12 +23,12 @@ struct BuiltinOptions {
   int green_hue_high = 39;
   int green_min_saturation = 125;
   int reference_leaf_hue = 40;
+  int max_hue_shift = 4;
   // Hysteresis: pixels connected to fruit-coloured ones join them when their saturation is at
   // least grow_min_saturation and their hue at most grow_hue_margin past the band (a fruit's
   // shaded and blushed parts are duller than its core).
   int grow_min_saturation = 105;
   int grow_hue_margin = 0;
-  int max_hue_shift = 4;
 
   // An instance's mean hue (reds counted below 0) may pass the band's upper end by at most this:
   // a leaf whose hue sits just above the band leaves noisy pixels inside it.
@@ -46,9 +46,10 @@ struct BuiltinOptions {
   double max_area_to_disc = 3.0;
   double min_circle_fill = 0.45;
 
-  // Shading: a sphere shows a smooth brightness gradient, a flat leaf hardly any. Instances
-  // whose (p90 - p10) / mean of smoothed value is below min_shading are dropped when their
-  // colour score is below strong_colour (a saturated red needs no shading evidence).
+  // Shading: a sphere shows a brightness gradient and a specular highlight, a flat leaf hardly
+  // either. Sphere evidence = max((p90 - p10) / median, (max - median) / median) of the
+  // instance's gray level; instances below min_shading are dropped unless the share of their
+  // dominant colour class (red or yellow-green) reaches strong_colour (above 1: never).
   double min_shading = 0.2;
   double strong_colour = 2.0;
 

@@ -11,5 +11,5 @@ target_include_directories(orchard_trees SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(orchard_trees
   PUBLIC orchard_geometry orchard_base Eigen3::Eigen absl::status absl::statusor
   PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
-          ${PCL_SEGMENTATION_LIBRARIES} absl::strings)
+          ${PCL_SEGMENTATION_LIBRARIES} absl::strings absl::str_format)
 orchard_warnings(orchard_trees)

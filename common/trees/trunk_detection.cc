@@ -14,6 +14,7 @@
 #include <optional>
 #include <utility>
 
+#include "absl/strings/str_format.h"
 #include "base/status_macros.h"
 #include "trees/tree_layout.h"
 
@@ -52,6 +53,23 @@ class GroundModel {
       all.push_back(static_cast<float>(z));
     }
     fallback_ = all.empty() ? 0.0 : Percentile(all, 0.5);
+    // Under a canopy the ground can be hidden: a cell's low percentile is then a leaf or a
+    // trunk, decimetres up. A cell more than ground_max_step_m above the median of the cells
+    // around it takes that median.
+    const int64_t reach = options.ground_smooth_cells;
+    std::map<Cell, double> smoothed = ground_;
+    for (auto& [cell, z] : smoothed) {
+      std::vector<float> around;
+      for (int64_t dx = -reach; dx <= reach; ++dx) {
+        for (int64_t dy = -reach; dy <= reach; ++dy) {
+          const auto it = ground_.find({cell.first + dx, cell.second + dy});
+          if (it != ground_.end()) around.push_back(static_cast<float>(it->second));
+        }
+      }
+      const double median = around.empty() ? z : Percentile(around, 0.5);
+      if (z > median + options.ground_max_step_m) z = median;
+    }
+    ground_ = std::move(smoothed);
   }
 
   double At(double x, double y) const {
@@ -133,7 +151,7 @@ void MarkOffLattice(std::vector<DetectedTrunk>& candidates, const TrunkOptions& 
 
 absl::Status TrunkOptions::Validate() const {
   if (!(ground_cell_m > 0.0) || !(ground_percentile >= 0.0 && ground_percentile <= 1.0) ||
-      ground_min_points < 1) {
+      ground_min_points < 1 || ground_smooth_cells < 0 || !(ground_max_step_m > 0.0)) {
     return absl::InvalidArgumentError("invalid ground options");
   }
   if (!(slice_min_m < slice_max_m)) {
@@ -228,9 +246,17 @@ absl::StatusOr<TrunkDetection> DetectTrunks(const std::vector<Eigen::Vector3f>& 
       radius = circle->second;
     }
     const bool vertical = h_max - h_min >= options.min_height_fraction * slice_height_m;
-    if (!vertical || extent > options.max_extent_m || radius < options.min_radius_m ||
-        radius > options.max_radius_m) {
+    std::string reason;
+    if (!vertical) {
+      reason = absl::StrFormat("not vertical (%.2f of %.2f m)", h_max - h_min, slice_height_m);
+    } else if (extent > options.max_extent_m) {
+      reason = absl::StrFormat("too wide (%.2f m)", extent);
+    } else if (radius < options.min_radius_m || radius > options.max_radius_m) {
+      reason = absl::StrFormat("radius %.3f m", radius);
+    }
+    if (!reason.empty()) {
       ++detection.rejected_clusters;
+      detection.rejected.push_back({centroid, static_cast<int>(xy.size()), reason});
       continue;
     }
     DetectedTrunk trunk;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -14,6 +15,11 @@ struct TrunkOptions {
   double ground_cell_m = 0.5;
   double ground_percentile = 0.05;
   int ground_min_points = 20;
+  // Then a cell more than ground_max_step_m above the median of the cells within
+  // ground_smooth_cells of it (a (2n+1)^2 block) takes that median: under a canopy the lowest
+  // points of a cell may be leaves.
+  int ground_smooth_cells = 2;
+  double ground_max_step_m = 0.08;
   // The slice above the ground that cuts trunks and posts below the canopy (lowest leaves at
   // about 0.5 m in the simulator).
   double slice_min_m = 0.2;
@@ -62,12 +68,20 @@ struct DetectedTrunk {
   bool off_lattice = false;
 };
 
+// A slice cluster that is neither a trunk nor a post, and why.
+struct RejectedCluster {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  int points = 0;
+  std::string reason;
+};
+
 struct TrunkDetection {
   std::vector<DetectedTrunk> trunks;
   std::vector<DetectedTrunk> posts;
   int slice_points = 0;
   int clusters = 0;
   int rejected_clusters = 0;  // not vertical, too wide, or radius out of range
+  std::vector<RejectedCluster> rejected;
   double ground_z_median = 0.0;
 };
 

@@ -11,6 +11,7 @@
 #include "server/bag/frame_source.h"
 #include "localize/localizer.h"
 #include "localize/options_table.h"
+#include "server/jobs/async_sink.h"
 #include "server/jobs/localize_sink.h"
 #include "absl/strings/str_format.h"
 
@@ -227,7 +228,11 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   stream_options.require_masks = options.segmentation.backend == "masks";
   if (config.calibration) stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
   bag::StreamStats stats;
-  absl::Status streamed = bag::StreamSession(paths, profile, stream_options, sink, &stats);
+  // Decoding on this thread, the pipeline on the sink's: the two overlap.
+  AsyncSink async(&sink, 32);
+  absl::Status streamed = bag::StreamSession(paths, profile, stream_options, async, &stats);
+  absl::Status consumed = async.Close();
+  if (streamed.ok()) streamed = consumed;
   if (!streamed.ok()) {
     std::string msg(streamed.message());
     for (size_t i = 0; i < bags.size(); ++i) {

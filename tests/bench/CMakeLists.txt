@@ -25,3 +25,10 @@ if(TARGET orchard_bag)
   target_link_libraries(frame_source_bench PRIVATE orchard_bag Rosbag::storage)
   orchard_warnings(frame_source_bench)
 endif()
+
+# Trunk detection on a session's real map, scored against the simulator's truth (see the file).
+if(TARGET orchard_localize)
+  add_executable(trunk_debug trunk_debug.cc)
+  target_link_libraries(trunk_debug PRIVATE orchard_bag orchard_localize)
+  orchard_warnings(trunk_debug)
+endif()

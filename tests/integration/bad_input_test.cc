@@ -88,5 +88,40 @@ TEST_F(BadInputTest, EmptyFileIsRefusedOrFailsTheJob) {
   ExpectStillHealthy();
 }
 
+// Bags that read fine but lack what the localization needs: the job fails naming the
+// missing stream or the problem, the session is failed, nothing is stored, the server stays up.
+TEST_F(BadInputTest, BagWithoutOdometryFailsNamingIt) {
+  TestBagOptions o;
+  o.odometry = false;
+  const v1::Job job = UploadAndWait("no-odometry", MakeBag("no-odometry.bag", o));
+  EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
+  EXPECT_TRUE(Mentions(job.error().message(), "odometry")) << job.error().message();
+  ExpectStillHealthy();
+}
+
+TEST_F(BadInputTest, BagWithoutExtrinsicFailsNamingIt) {
+  TestBagOptions o;
+  o.tf_static = false;
+  const v1::Job job = UploadAndWait("no-tf", MakeBag("no-tf.bag", o));
+  EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
+  EXPECT_TRUE(Mentions(job.error().message(), "extrinsic")) << job.error().message();
+  EXPECT_TRUE(Mentions(job.error().message(), "tf_static")) << job.error().message();
+  v1::Session session;
+  ASSERT_TRUE(api_->GetSession(job.session(), &session).ok());
+  EXPECT_EQ(session.state(), v1::SESSION_STATE_FAILED);
+  EXPECT_EQ(session.fruit_count(), 0);
+  ExpectStillHealthy();
+}
+
+TEST_F(BadInputTest, UnsupportedImageEncodingFailsNamingTopicAndEncoding) {
+  TestBagOptions o;
+  o.image_encoding = "yuv422";
+  const v1::Job job = UploadAndWait("yuv", MakeBag("yuv.bag", o));
+  EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
+  EXPECT_TRUE(Mentions(job.error().message(), "yuv422")) << job.error().message();
+  EXPECT_TRUE(Mentions(job.error().message(), "/spinnaker/image_raw")) << job.error().message();
+  ExpectStillHealthy();
+}
+
 }  // namespace
 }  // namespace orchard::integration

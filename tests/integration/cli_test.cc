@@ -318,3 +318,27 @@ TEST_F(CliTest, TokensCreateListDelete) {
 
 }  // namespace
 }  // namespace orchard::integration
+
+namespace orchard::integration {
+namespace {
+
+TEST(CliLocalTest, SegmentErrorsAreOneLine) {
+  TempDir dir;
+  std::ofstream(dir.File("not_an_image.png")) << "text, not a PNG";
+  const CliResult missing = RunCli({"segment", dir.File("missing.png")});
+  EXPECT_EQ(missing.exit_code, 1);
+  ExpectOneLineError(missing, "NOT_FOUND");
+  const CliResult garbage = RunCli({"segment", dir.File("not_an_image.png")});
+  EXPECT_EQ(garbage.exit_code, 1);
+  ExpectOneLineError(garbage, "INVALID_ARGUMENT");
+  const CliResult backend = RunCli({"segment", "--backend", "yolo", dir.File("x.png")});
+  EXPECT_EQ(backend.exit_code, 2);
+  ExpectOneLineError(backend, "INVALID_ARGUMENT");
+  const CliResult model =
+      RunCli({"segment", "--backend", "onnx", "--model", dir.File("none.onnx"), dir.File("x.png")});
+  EXPECT_EQ(model.exit_code, 1);
+  ExpectOneLineError(model, "NOT_FOUND");
+}
+
+}  // namespace
+}  // namespace orchard::integration

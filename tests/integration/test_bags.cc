@@ -6,6 +6,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/PointField.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <filesystem>
 #include <fstream>
@@ -67,7 +68,7 @@ sensor_msgs::Image MakeImage(const TestBagOptions& o, const ros::Time& stamp, Lc
   image.header.frame_id = "camera";
   image.width = static_cast<uint32_t>(o.image_width);
   image.height = static_cast<uint32_t>(o.image_height);
-  image.encoding = "rgb8";
+  image.encoding = o.image_encoding;
   image.step = image.width * 3;
   image.data.resize(static_cast<size_t>(image.step) * image.height);
   for (auto& byte : image.data) byte = static_cast<uint8_t>(rng.Next() >> 24);
@@ -87,6 +88,20 @@ sensor_msgs::CameraInfo MakeCameraInfo(const TestBagOptions& o, const ros::Time&
   info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   info.P = {f, 0, o.image_width / 2.0, 0, 0, f, o.image_height / 2.0, 0, 0, 0, 1, 0};
   return info;
+}
+
+geometry_msgs::TransformStamped Transform(const ros::Time& stamp, const std::string& parent,
+                                         const std::string& child, double qx, double qy,
+                                         double qz, double qw) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.rotation.x = qx;
+  t.transform.rotation.y = qy;
+  t.transform.rotation.z = qz;
+  t.transform.rotation.w = qw;
+  return t;
 }
 
 nav_msgs::Odometry MakeOdometry(const ros::Time& stamp, double t) {
@@ -118,8 +133,17 @@ int64_t WriteTestBag(const std::string& path, const TestBagOptions& o) {
     };
     // rosbag wants non-decreasing times per chunk only loosely; writing each
     // topic in time order is enough for a readable, indexed bag.
-    each(o.odometry_hz,
-         [&](const ros::Time& s, double t) { bag.write("/Odometry", s, MakeOdometry(s, t)); });
+    if (o.tf_static) {
+      tf2_msgs::TFMessage tf;
+      // The rig's camera looks along body x (see tests/sim/README.md).
+      tf.transforms.push_back(Transform(start, "body", "camera", 0.7071, 0, 0.7071, 0));
+      tf.transforms.push_back(Transform(start, "body", "os_sensor", 0, 0, 0, 1));
+      bag.write("/tf_static", start, tf);
+    }
+    if (o.odometry) {
+      each(o.odometry_hz,
+           [&](const ros::Time& s, double t) { bag.write("/Odometry", s, MakeOdometry(s, t)); });
+    }
     each(o.camera_hz, [&](const ros::Time& s, double) {
       bag.write("/spinnaker/camera_info", s, MakeCameraInfo(o, s));
       bag.write("/spinnaker/image_raw", s, MakeImage(o, s, rng));

@@ -18,10 +18,14 @@ struct TestBagOptions {
   int image_height = 48;
   // Varies the point and pixel contents, so bags of different seeds differ.
   uint32_t seed = 1;
+  // Bad-input variants: drop a stream, or write images in another encoding.
+  bool odometry = true;
+  bool tf_static = true;  // body -> camera and body -> os_sensor (the rig's extrinsic)
+  std::string image_encoding = "rgb8";
 };
 
-// The number of topics WriteTestBag writes.
-inline constexpr int kTestBagTopics = 4;
+// The number of topics WriteTestBag writes (with the default options).
+inline constexpr int kTestBagTopics = 5;
 
 // Writes the bag; returns its size in bytes (throws on failure).
 int64_t WriteTestBag(const std::string& path, const TestBagOptions& options = {});

@@ -1,0 +1,272 @@
+#include "fusion/pose_corrector.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "fusion/sensor_data.h"
+#include "fusion/trajectory.h"
+#include "geometry/pose.h"
+
+namespace orchard::fusion {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kSpeed = 1.0;       // m/s
+constexpr double kRowLength = 14.0;  // the straight passes, x from -1 to 13
+constexpr double kLane = 1.75;       // y of the passes
+constexpr double kScanPeriod = 0.1;
+
+// The walk: along y = -kLane (+x, facing +y), a half circle around the row end (facing its
+// centre), back along y = +kLane (-x, facing -y).
+geometry::Pose TruthPose(double t) {
+  const double s = kSpeed * t;
+  const double arc = kPi * kLane;
+  Eigen::Vector3d position;
+  double yaw = 0.0;
+  if (s < kRowLength) {
+    position = {-1.0 + s, -kLane, 1.2};
+    yaw = kPi / 2;
+  } else if (s < kRowLength + arc) {
+    const double a = -kPi / 2 + (s - kRowLength) / kLane;
+    position = {13.0 + kLane * std::cos(a), kLane * std::sin(a), 1.2};
+    yaw = a + kPi;
+  } else {
+    position = {13.0 - (s - kRowLength - arc), kLane, 1.2};
+    yaw = -kPi / 2;
+  }
+  // A little sway, as a walking person.
+  return geometry::MakePoseXyzRpy(position + Eigen::Vector3d(0, 0, 0.02 * std::sin(11.0 * t)),
+                                  0.02 * std::sin(3.0 * t), 0.015 * std::sin(4.0 * t),
+                                  yaw + 0.03 * std::sin(2.0 * t));
+}
+
+double WalkDuration() { return (2 * kRowLength + kPi * kLane) / kSpeed; }
+
+// Odometry = drift(t) * truth(t): 1 % of the distance walked and 0.03 deg per metre of yaw.
+geometry::Pose Drift(double t) {
+  const double d = kSpeed * t;
+  return geometry::MakePoseXyzRpy(0.01 * d * Eigen::Vector3d(0.8, 0.6, 0.05), 0.0, 0.0,
+                                  0.03 * kPi / 180.0 * d);
+}
+
+geometry::Pose OdometryPose(double t) { return Drift(t) * TruthPose(t); }
+
+// The scene: ground z = 0, a row of trunks (y = 0, every metre), posts, two walls along the
+// row at y = +-8 with bumps, and a wall across at x = 20.
+double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double best = std::numeric_limits<double>::infinity();
+  if (d.z() < -1e-9) best = std::min(best, -o.z() / d.z());
+  auto plane = [&](int axis, double value, double lo, double hi) {
+    if (std::abs(d[axis]) < 1e-9) return;
+    const double t = (value - o[axis]) / d[axis];
+    if (t <= 0 || t >= best) return;
+    const Eigen::Vector3d p = o + t * d;
+    if (p.z() < 0 || p.z() > hi) return;
+    if (axis == 1 && (p.x() < -6 || p.x() > 20)) return;
+    if (axis == 0 && std::abs(p.y()) > 8) return;
+    (void)lo;
+    best = t;
+  };
+  plane(1, 8.0, 0, 3.0);
+  plane(1, -8.0, 0, 2.0);
+  plane(0, 20.0, 0, 2.5);
+  auto cylinder = [&](double cx, double cy, double r, double height) {
+    const double ox = o.x() - cx;
+    const double oy = o.y() - cy;
+    const double a = d.x() * d.x() + d.y() * d.y();
+    if (a < 1e-12) return;
+    const double b = 2 * (ox * d.x() + oy * d.y());
+    const double c = ox * ox + oy * oy - r * r;
+    const double disc = b * b - 4 * a * c;
+    if (disc < 0) return;
+    const double t = (-b - std::sqrt(disc)) / (2 * a);
+    if (t <= 0 || t >= best) return;
+    const double z = o.z() + t * d.z();
+    if (z < 0 || z > height) return;
+    best = t;
+  };
+  for (int i = 0; i <= 12; ++i) cylinder(i, 0.0, 0.08, 2.5);
+  for (int i = 0; i <= 12; i += 4) cylinder(i + 0.5, 0.0, 0.05, 3.0);
+  // Bumps on the long walls (something to fix x along them).
+  for (int i = -4; i <= 18; i += 3) {
+    cylinder(i, 7.9, 0.3, 1.0 + 0.1 * (i % 5));
+    cylinder(i + 1.5, -7.9, 0.25, 1.5);
+  }
+  return best;
+}
+
+// A 32 x 360 scan starting at `start`, columns sweeping over the scan period, as seen from the
+// true poses.
+LidarScan MakeScan(double start) {
+  LidarScan scan;
+  scan.stamp_s = start;
+  constexpr int kColumns = 360;
+  constexpr int kBeams = 32;
+  for (int c = 0; c < kColumns; ++c) {
+    const double t = c * kScanPeriod / kColumns;
+    const geometry::Pose pose = TruthPose(start + t);
+    const double az = 2 * kPi * c / kColumns;
+    for (int b = 0; b < kBeams; ++b) {
+      const double el = (-30.0 + 50.0 * b / (kBeams - 1)) * kPi / 180.0;
+      const Eigen::Vector3d dir_body(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                     std::sin(el));
+      const Eigen::Vector3d dir = pose.linear() * dir_body;
+      const double range = CastRay(pose.translation(), dir);
+      if (!(range < 30.0)) continue;
+      scan.points.push_back((dir_body * range).cast<float>());
+      scan.time_offset_s.push_back(static_cast<float>(t));
+    }
+  }
+  return scan;
+}
+
+Trajectory MakeOdometry(double end) {
+  Trajectory odometry;
+  for (double t = 0.0; t <= end + 1e-9; t += 0.01) {
+    EXPECT_TRUE(odometry.Add({t, OdometryPose(t)}).ok());
+  }
+  return odometry;
+}
+
+struct WalkErrors {
+  double max_corrected_m = 0.0;
+  double max_corrected_rad = 0.0;
+  double max_odometry_m = 0.0;
+  int scans = 0;
+};
+
+WalkErrors Walk(PoseCorrector* corrector, double end) {
+  const Trajectory odometry = MakeOdometry(end + 0.2);
+  WalkErrors errors;
+  for (double start = 0.0; start + kScanPeriod <= end; start += kScanPeriod) {
+    const LidarScan scan = MakeScan(start);
+    absl::StatusOr<PoseCorrector::ScanResult> result =
+        corrector->AddScan(scan, odometry, geometry::Pose::Identity());
+    EXPECT_TRUE(result.ok()) << result.status();
+    ++errors.scans;
+    const double t = start + 0.05;
+    const absl::StatusOr<geometry::Pose> corrected = corrector->Corrected(odometry, t);
+    EXPECT_TRUE(corrected.ok());
+    const geometry::Pose truth = TruthPose(t);
+    errors.max_corrected_m =
+        std::max(errors.max_corrected_m, (corrected->translation() - truth.translation()).norm());
+    errors.max_corrected_rad =
+        std::max(errors.max_corrected_rad,
+                 Eigen::AngleAxisd(corrected->linear().transpose() * truth.linear()).angle());
+    errors.max_odometry_m = std::max(errors.max_odometry_m,
+                                     (OdometryPose(t).translation() - truth.translation()).norm());
+  }
+  return errors;
+}
+
+TEST(PoseCorrectorTest, KeepsDriftingOdometryOnTheMap) {
+  PoseCorrector corrector;
+  const WalkErrors errors = Walk(&corrector, WalkDuration());
+  EXPECT_GT(errors.max_odometry_m, 0.25);
+  EXPECT_LT(errors.max_corrected_m, 0.03);
+  EXPECT_LT(errors.max_corrected_rad, 0.3 * kPi / 180.0);
+  const PoseCorrector::Stats& stats = corrector.stats();
+  EXPECT_EQ(stats.scans, errors.scans);
+  EXPECT_EQ(stats.registrations, errors.scans - 1);
+  EXPECT_GT(stats.registrations_converged, stats.registrations * 9 / 10);
+  EXPECT_EQ(stats.registrations_rejected, 0);
+  EXPECT_GT(stats.mean_fitness, 0.5);
+  EXPECT_GT(stats.max_correction_m, 0.2);
+  EXPECT_GT(stats.map_voxels, 1000u);
+
+  // The corrected trajectory: odometry samples up to the latest corrected time.
+  const Trajectory odometry = MakeOdometry(WalkDuration() + 0.2);
+  const Trajectory corrected = corrector.CorrectedTrajectory(odometry);
+  ASSERT_FALSE(corrected.empty());
+  EXPECT_LE(corrected.latest_stamp_s(), corrector.latest_corrected_s());
+  EXPECT_GT(corrected.latest_stamp_s(), corrector.latest_corrected_s() - 0.011);
+  const double t = corrected.latest_stamp_s();
+  EXPECT_LT((corrected.At(t)->translation() - TruthPose(t).translation()).norm(), 0.03);
+  // Streaming form: the same samples.
+  Trajectory streamed;
+  ASSERT_TRUE(corrector.AppendCorrected(odometry, &streamed).ok());
+  ASSERT_TRUE(corrector.AppendCorrected(odometry, &streamed).ok());
+  EXPECT_EQ(streamed.size(), corrected.size());
+}
+
+TEST(PoseCorrectorTest, DisabledIsOdometry) {
+  PoseCorrectorOptions options;
+  options.enabled = false;
+  PoseCorrector corrector(options);
+  const double end = 3.0;
+  const Trajectory odometry = MakeOdometry(end + 0.2);
+  for (double start = 0.0; start + kScanPeriod <= end; start += kScanPeriod) {
+    ASSERT_TRUE(corrector.AddScan(MakeScan(start), odometry, geometry::Pose::Identity()).ok());
+  }
+  EXPECT_EQ(corrector.stats().registrations, 0);
+  for (double t : {0.0, 1.0, 2.95, 3.1}) {
+    const absl::StatusOr<geometry::Pose> pose = corrector.Corrected(odometry, t);
+    ASSERT_TRUE(pose.ok());
+    EXPECT_TRUE(pose->isApprox(OdometryPose(t), 1e-12));
+  }
+  const Trajectory corrected = corrector.CorrectedTrajectory(odometry);
+  EXPECT_EQ(corrected.size(), odometry.size());
+}
+
+TEST(PoseCorrectorTest, IdentityBeforeTheFirstScanAndWithoutDrift) {
+  PoseCorrector corrector;
+  const Trajectory odometry = MakeOdometry(1.0);
+  EXPECT_TRUE(corrector.MapFromOdom(0.5).isApprox(geometry::Pose::Identity()));
+  // Truth as odometry: the corrections stay near identity.
+  Trajectory truth;
+  for (double t = 0.0; t <= 2.2; t += 0.01) ASSERT_TRUE(truth.Add({t, TruthPose(t)}).ok());
+  for (double start = 0.0; start + kScanPeriod <= 2.0; start += kScanPeriod) {
+    ASSERT_TRUE(corrector.AddScan(MakeScan(start), truth, geometry::Pose::Identity()).ok());
+  }
+  EXPECT_LT(corrector.stats().max_correction_m, 0.01);
+}
+
+TEST(PoseCorrectorTest, ReportsCoverageAndBadInput) {
+  PoseCorrector corrector;
+  const Trajectory odometry = MakeOdometry(1.0);
+  LidarScan scan = MakeScan(0.95);
+  EXPECT_TRUE(
+      absl::IsUnavailable(corrector.AddScan(scan, odometry, geometry::Pose::Identity()).status()));
+  Trajectory late;
+  ASSERT_TRUE(late.Add({0.5, geometry::Pose::Identity()}).ok());
+  ASSERT_TRUE(late.Add({2.0, geometry::Pose::Identity()}).ok());
+  EXPECT_TRUE(absl::IsOutOfRange(
+      corrector.AddScan(MakeScan(0.0), late, geometry::Pose::Identity()).status()));
+  scan = MakeScan(0.0);
+  scan.time_offset_s.pop_back();
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      corrector.AddScan(scan, odometry, geometry::Pose::Identity()).status()));
+  ASSERT_TRUE(corrector.AddScan(MakeScan(0.2), odometry, geometry::Pose::Identity()).ok());
+  // Not after the previous scan.
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      corrector.AddScan(MakeScan(0.1), odometry, geometry::Pose::Identity()).status()));
+}
+
+TEST(PoseCorrectorOptionsTest, Validate) {
+  EXPECT_TRUE(PoseCorrectorOptions().Validate().ok());
+  PoseCorrectorOptions options;
+  options.map_voxel_m = 0.0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.min_std_m = 0.5;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.min_range_m = 20.0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.max_iterations = 0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.max_iterations = 0;
+  PoseCorrector corrector(options);
+  EXPECT_TRUE(absl::IsInvalidArgument(
+      corrector.AddScan(MakeScan(0.0), MakeOdometry(1.0), geometry::Pose::Identity()).status()));
+}
+
+}  // namespace
+}  // namespace orchard::fusion
