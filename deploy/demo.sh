@@ -31,6 +31,9 @@ export ORCHARD_SERVER="$grpc"
 export ORCHARD_TOKEN="$(cat "$work/server/admin.token")"
 orchard="$bin/orchard"
 
+echo "== importing the tree layout (trees.csv, in the first session's map frame)"
+"$orchard" trees import --orchard demo "$work/sim/trees.csv"
+
 for bag in "$work"/sim/session_*.bag; do
   name=$(basename "$bag" .bag)
   date=${name##*_}
@@ -42,10 +45,12 @@ echo "== sessions"
 "$orchard" sessions list --orchard demo
 echo "== jobs"
 "$orchard" jobs list
-echo "== fruit counts per tree"
+echo "== fruit counts and mean sizes per tree"
 "$orchard" counts --orchard demo --by tree
 "$orchard" export --orchard demo --format json --out "$work/export.json"
 echo "== export written to $work/export.json"
+echo "== accuracy against the simulator's ground truth (orchard eval)"
+"$orchard" eval --truth "$work/sim/ground_truth.json" --export "$work/export.json"
 echo
 echo "Dashboard: http://$http/#token=$ORCHARD_TOKEN"
 echo "gRPC: $grpc   (export ORCHARD_SERVER=$grpc ORCHARD_TOKEN=\$(cat $work/server/admin.token))"

@@ -1,4 +1,5 @@
 // orchard counts --orchard NAME [--session ID] [--by tree|row|session]
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -41,7 +42,11 @@ int RunCounts(const GlobalOptions& global, const CountsArgs& args) {
   if (global.json) {
     nlohmann::json rows = nlohmann::json::array();
     for (const v1::CountRow& r : response.rows()) {
-      nlohmann::json row = {{"session", r.session()}, {"date", r.date()}, {"count", r.count()}};
+      nlohmann::json row = {{"session", r.session()},
+                            {"date", r.date()},
+                            {"count", r.count()},
+                            {"sized", r.sized()},
+                            {"mean_diameter_m", r.mean_diameter_m()}};
       if (by_row) row["row"] = r.row();
       if (by_tree) row["tree"] = r.tree();
       rows.push_back(row);
@@ -57,12 +62,16 @@ int RunCounts(const GlobalOptions& global, const CountsArgs& args) {
   if (by_row) header.push_back("ROW");
   if (by_tree) header.push_back("TREE");
   header.push_back("COUNT");
+  header.push_back("MEAN DIAMETER CM");
   Table table(header);
   for (const v1::CountRow& r : response.rows()) {
     std::vector<std::string> row = {r.session(), r.date()};
     if (by_row) row.push_back(r.row());
     if (by_tree) row.push_back(r.tree().empty() ? "-" : r.tree());
     row.push_back(std::to_string(r.count()));
+    char diameter[32];
+    std::snprintf(diameter, sizeof(diameter), "%.1f", r.mean_diameter_m() * 100);
+    row.push_back(r.sized() > 0 ? diameter : "-");
     table.AddRow(row);
   }
   table.Print(std::cout);

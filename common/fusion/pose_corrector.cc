@@ -63,7 +63,6 @@ absl::Status PoseCorrectorOptions::Validate() const {
                                 {"scan_voxel_m", scan_voxel_m},
                                 {"map_voxel_m", map_voxel_m},
                                 {"min_std_m", min_std_m},
-                                {"max_std_m", max_std_m},
                                 {"max_correspondence_m", max_correspondence_m},
                                 {"kernel_sigma", kernel_sigma},
                                 {"convergence_translation_m", convergence_translation_m},
@@ -78,9 +77,9 @@ absl::Status PoseCorrectorOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("min_range_m must be in [0, max_range_m), got ", min_range_m));
   }
-  if (min_std_m > max_std_m) {
+  if (!(shape_ratio > 0.0 && shape_ratio < 1.0)) {
     return absl::InvalidArgumentError(
-        absl::StrCat("min_std_m (", min_std_m, ") must not exceed max_std_m (", max_std_m, ")"));
+        absl::StrCat("shape_ratio must be in (0, 1), got ", shape_ratio));
   }
   if (max_registration_points < 10 || min_voxel_points < 3 || max_iterations < 1 ||
       min_correspondences < 6 || prune_every_scans < 1) {
@@ -118,12 +117,41 @@ void PoseCorrector::UpdateCache(Voxel* v) const {
   const Eigen::Matrix3d cov = v->sum_sq / n - mean_rel * mean_rel.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);
-  const double lo = options_.min_std_m * options_.min_std_m;
-  const double hi = options_.max_std_m * options_.max_std_m;
-  Eigen::Vector3d inv;
-  for (int i = 0; i < 3; ++i) inv[i] = 1.0 / std::clamp(eig.eigenvalues()[i], lo, hi);
-  const Eigen::Matrix3d info =
-      eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  // Eigenvalues ascending: the spreads (std) along the three axes of the voxel's points.
+  const Eigen::Vector3d spread = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::Matrix3d axes = eig.eigenvectors();
+  const double min_std = options_.min_std_m;
+  const double ratio = options_.shape_ratio;
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  auto constrain = [&](const Eigen::Vector3d& n) {
+    const double sigma = std::max(min_std, std::sqrt(std::max(0.0, n.dot(cov * n))));
+    info += n * n.transpose() / (sigma * sigma);
+  };
+  v->shape = Shape::kNone;
+  if (options_.model == 1) {
+    if (spread[0] < ratio * spread[1]) {
+      constrain(axes.col(0));
+      v->shape = Shape::kPlane;
+    }
+  } else if (spread[1] < ratio * spread[2]) {
+    // A line: a trunk or post (vertical) constrains both directions across it; a horizontal
+    // line may be a ring of the LiDAR on the ground (its position across the ring is an
+    // artefact of the beam spacing) or a wire: only the direction across it nearest to up.
+    const Eigen::Vector3d e = axes.col(2);
+    if (std::abs(e.z()) > 0.7) {
+      constrain(axes.col(0));
+      constrain(axes.col(1));
+      v->shape = Shape::kVerticalLine;
+    } else {
+      const Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - e.z() * e;
+      if (up.norm() > 1e-6) constrain(up.normalized());
+      v->shape = Shape::kHorizontalLine;
+    }
+  } else if (spread[0] < ratio * spread[1]) {
+    constrain(axes.col(0));  // a plane: its normal
+    v->shape = Shape::kPlane;
+  }
+  // Else a blob (leaves): no constraint.
   v->mean = (v->origin + mean_rel).cast<float>();
   v->information = info.cast<float>();
   v->cached_count = v->count;
@@ -233,12 +261,34 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
   geometry::Pose delta = geometry::Pose::Identity();
   if (!map_.empty() && !points.empty()) {
     ++stats_.registrations;
+    // The ground (most of a scan, constraining only z, roll and pitch) takes at most
+    // max_ground_share of the registration points; the rest (trunks, posts, canopy, wires)
+    // fixes x, y and yaw. Ground: within ground_band_m above a low percentile of z.
+    std::vector<float> heights(points.size());
+    for (size_t i = 0; i < points.size(); ++i) heights[i] = points[i].z();
+    const size_t low = points.size() / 20;
+    std::nth_element(heights.begin(), heights.begin() + low, heights.end());
+    const float ground_top = heights[low] + static_cast<float>(options_.ground_band_m);
+    std::vector<Eigen::Vector3f> ground, above;
+    ground.reserve(points.size());
+    above.reserve(points.size());
+    for (const Eigen::Vector3f& p : points) (p.z() < ground_top ? ground : above).push_back(p);
+    const size_t budget = options_.max_registration_points;
+    const size_t ground_budget = std::max<size_t>(
+        budget - std::min(above.size(), budget),
+        static_cast<size_t>(options_.max_ground_share * static_cast<double>(budget)));
+    const size_t above_budget = budget - std::min(ground_budget, budget);
     std::vector<Eigen::Vector3f> reg;
-    const size_t stride =
-        std::max<size_t>(1, (points.size() + options_.max_registration_points - 1) /
-                                options_.max_registration_points);
-    reg.reserve(points.size() / stride + 1);
-    for (size_t i = 0; i < points.size(); i += stride) reg.push_back(points[i]);
+    reg.reserve(budget + 2);
+    auto take = [&reg](const std::vector<Eigen::Vector3f>& from, size_t count) {
+      if (count == 0 || from.empty()) return;
+      const double step = std::max(1.0, static_cast<double>(from.size()) / count);
+      for (double i = 0.0; i < static_cast<double>(from.size()); i += step) {
+        reg.push_back(from[static_cast<size_t>(i)]);
+      }
+    };
+    take(ground, ground_budget);
+    take(above, above_budget);
     result.points = static_cast<int>(reg.size());
     const float max_corr2 =
         static_cast<float>(options_.max_correspondence_m * options_.max_correspondence_m);
@@ -260,6 +310,7 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
         if (it == map_.end() || it->second.count < options_.min_voxel_points) continue;
         Voxel& v = it->second;
         UpdateCache(&v);
+        if (v.shape == Shape::kNone) continue;
         const Eigen::Vector3f r = q - v.mean;
         if (r.squaredNorm() > max_corr2) continue;
         const Eigen::Vector3f info_r = v.information * r;

@@ -32,16 +32,25 @@ struct PoseCorrectorOptions {
   // points are added to the map.
   double scan_voxel_m = 0.10;
   // At most this many of them (spread evenly) take part in the registration.
-  int max_registration_points = 3000;
+  int max_registration_points = 2000;
+  // Of them, the ground (within ground_band_m above the scan's 5th percentile of height) takes
+  // at most this share when the rest has enough points.
+  double max_ground_share = 0.25;
+  double ground_band_m = 0.15;
   // Map voxel: each holds the mean and covariance of the scan points added in it (a Gaussian).
   // Coarser than the scan voxel so that a voxel's points describe a surface (ground, a trunk).
-  double map_voxel_m = 0.25;
+  double map_voxel_m = 0.12;
   // A map voxel is used once it holds this many points.
-  int min_voxel_points = 5;
-  // Covariance eigenvalues are clamped to [min_std_m^2, max_std_m^2]: min_std_m is the weight
-  // of a plane's normal direction (its noise), max_std_m bounds how little a blob constrains.
-  double min_std_m = 0.02;
-  double max_std_m = 0.10;
+  int min_voxel_points = 4;
+  // Shape of a voxel's points from the spreads (std) s0 <= s1 <= s2 along their principal
+  // axes: a line when s1 < shape_ratio * s2 (vertical: a trunk or post, constrains both
+  // directions across it; horizontal: a wire or a LiDAR ring on the ground, constrains only
+  // the direction across it nearest to up), else a plane when s0 < shape_ratio * s1
+  // (constrains its normal), else a blob (leaves; no constraint). A direction's residual is
+  // scaled by the spread along it, at least min_std_m.
+  double shape_ratio = 0.3;
+  int model = 0;  // 1: planes only (an experiment; 0 is the model above)
+  double min_std_m = 0.01;
   // Correspondences: a point whose map voxel mean is farther than this is an outlier.
   double max_correspondence_m = 0.5;
   // Geman-McClure kernel on the Mahalanobis distance (in units of sigma).
@@ -136,6 +145,7 @@ class PoseCorrector {
   const std::vector<Eigen::Vector3f>& last_scan_points() const { return last_scan_; }
 
  private:
+  enum class Shape : uint8_t { kNone, kPlane, kVerticalLine, kHorizontalLine };
   struct Voxel {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();  // sum of p p^T, relative to `origin`
@@ -144,7 +154,8 @@ class PoseCorrector {
     // Cached from the sums when count reaches cached_count.
     int cached_count = 0;
     Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-    Eigen::Matrix3f information = Eigen::Matrix3f::Zero();  // inverse of clamped covariance
+    Eigen::Matrix3f information = Eigen::Matrix3f::Zero();  // sum of n n^T / sigma^2
+    Shape shape = Shape::kNone;
   };
 
   uint64_t MapKey(const Eigen::Vector3f& p) const;

@@ -41,6 +41,7 @@ absl::Status LocalizeOptions::Validate() const {
     return absl::InvalidArgumentError("segmentation: min_area_px must be >= 0");
   }
   ORCHARD_RETURN_IF_ERROR(Prefixed("window", window.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("pose_correction", pose_correction.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("fusion", fusion.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("tracking", tracking.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("count", count.Validate()));

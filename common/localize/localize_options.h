@@ -9,6 +9,7 @@
 #include "absl/status/status.h"
 #include "fusion/fuse_frame.h"
 #include "fusion/point_window.h"
+#include "fusion/pose_corrector.h"
 #include "refinement/refine_options.h"
 #include "segmentation/segmenter.h"
 #include "sizing/sizing_options.h"
@@ -58,6 +59,8 @@ struct PipelineOptions {
 struct LocalizeOptions {
   segmentation::SegmenterOptions segmentation;
   fusion::PointWindowOptions window;
+  // (ours) Scan-to-map registration that removes odometry drift (both sides of a row agree).
+  fusion::PoseCorrectorOptions pose_correction;
   fusion::FusionOptions fusion;
   tracking::TrackerOptions tracking;
   tracking::CountRuleOptions count;

@@ -12,6 +12,7 @@
 #include "common/base/status_macros.h"
 #include "fusion/fuse_frame.h"
 #include "fusion/point_window.h"
+#include "fusion/pose_corrector.h"
 #include "fusion/trajectory.h"
 #include "fusion/voxel_map.h"
 #include "localize/fruit_assembly.h"
@@ -58,6 +59,7 @@ class SessionLocalizer::Impl {
       : options_(std::move(options)),
         layout_(std::move(layout)),
         segmenter_(std::move(segmenter)),
+        corrector_(options_.pose_correction),
         window_(options_.window),
         map_(fusion::VoxelMapOptions{options_.pipeline.map_voxel_m}),
         tracker_(options_.tracking) {}
@@ -70,8 +72,9 @@ class SessionLocalizer::Impl {
   bool HasRig() const { return rig_.has_value(); }
 
   absl::Status AddPose(const fusion::PoseSample& pose) {
-    if (trajectory_.empty()) first_pose_xy_ = pose.map_from_body.translation().head<2>();
-    ORCHARD_RETURN_IF_ERROR(trajectory_.Add(pose));
+    if (odometry_.empty()) first_pose_xy_ = pose.map_from_body.translation().head<2>();
+    ORCHARD_RETURN_IF_ERROR(odometry_.Add(pose));
+    ORCHARD_RETURN_IF_ERROR(ExtendCorrected());
     return Advance(false);
   }
 
@@ -117,7 +120,14 @@ class SessionLocalizer::Impl {
     summary_.stage_seconds["stream.segment_wait"] = segment_wait_s_;
     summary_.stage_seconds["stream.fuse"] = fuse_s_;
     summary_.stage_seconds["stream.track"] = track_s_;
-    summary_.stage_seconds["stream.accumulate"] = accumulate_s_;
+    summary_.stage_seconds["stream.accumulate"] = accumulate_s_ - correct_s_;
+    summary_.stage_seconds["stream.pose_correction"] = correct_s_;
+    if (options_.pose_correction.enabled) {
+      const auto& st = corrector_.stats();
+      summary_.pose_correction = absl::StrFormat(
+          "%d scans registered (%d converged, %d rejected), largest correction %.3f m",
+          st.scans, st.registrations_converged, st.registrations_rejected, st.max_correction_m);
+    }
     if (!rig_) {
       return absl::FailedPreconditionError(
           "no camera calibration: the bags have no CameraInfo and none was configured");
@@ -169,8 +179,11 @@ class SessionLocalizer::Impl {
     const Clock::time_point t0 = Clock::now();
     while (!pending_scans_.empty()) {
       fusion::LidarScan& scan = pending_scans_.front();
+      const geometry::Pose& body_from_lidar = rig_ ? rig_->body_from_lidar : body_from_lidar_;
+      absl::Status corrected = CorrectPoses(scan, body_from_lidar);
       absl::StatusOr<fusion::PointCloudView> added =
-          window_.AddScan(scan, trajectory_, rig_ ? rig_->body_from_lidar : body_from_lidar_);
+          corrected.ok() ? window_.AddScan(scan, trajectory_, body_from_lidar)
+                         : absl::StatusOr<fusion::PointCloudView>(corrected);
       if (absl::IsUnavailable(added.status())) {
         if (!flush) break;
         ++summary_.frames_skipped["scan after the last pose"];
@@ -203,6 +216,35 @@ class SessionLocalizer::Impl {
           (pending_frames_.empty() ? t : pending_frames_.front().frame.stamp_s) - half - 0.2;
       window_.DropBefore(keep_from);
     }
+    return absl::OkStatus();
+  }
+
+  // Registers the scan against the session's LiDAR map (pose correction) and extends the
+  // corrected trajectory the pipeline uses. Unavailable: odometry does not cover the scan yet.
+  absl::Status CorrectPoses(const fusion::LidarScan& scan, const geometry::Pose& body_from_lidar) {
+    if (!options_.pose_correction.enabled) return absl::OkStatus();
+    const Clock::time_point t0 = Clock::now();
+    absl::StatusOr<fusion::PoseCorrector::ScanResult> r =
+        corrector_.AddScan(scan, odometry_, body_from_lidar);
+    correct_s_ += Seconds(t0);
+    if (!r.ok()) return r.status();
+    return ExtendCorrected();
+  }
+
+  // The trajectory the pipeline uses: odometry, or odometry with the LiDAR correction (held at
+  // its latest value past the last registered scan; re-applied once newer corrections exist).
+  absl::Status ExtendCorrected() {
+    if (!options_.pose_correction.enabled) {
+      return trajectory_.Add(odometry_.samples().back());
+    }
+    const double from = std::min(corrected_until_, odometry_.latest_stamp_s());
+    for (auto it = odometry_.samples().rbegin(); it != odometry_.samples().rend(); ++it) {
+      if (it->stamp_s < from - 0.3) break;
+      fusion::PoseSample p = *it;
+      p.map_from_body = corrector_.MapFromOdom(p.stamp_s) * p.map_from_body;
+      ORCHARD_RETURN_IF_ERROR(trajectory_.Add(p));
+    }
+    corrected_until_ = corrector_.latest_corrected_s();
     return absl::OkStatus();
   }
 
@@ -273,7 +315,10 @@ class SessionLocalizer::Impl {
   std::mutex segment_mutex_;
   std::optional<RigState> rig_;
   geometry::Pose body_from_lidar_ = geometry::Pose::Identity();
-  fusion::Trajectory trajectory_;
+  fusion::Trajectory odometry_;
+  fusion::Trajectory trajectory_;  // corrected
+  fusion::PoseCorrector corrector_;
+  double corrected_until_ = 0.0;
   fusion::PointWindow window_;
   fusion::VoxelMap map_;
   fusion::PointCloud gathered_;
@@ -282,7 +327,7 @@ class SessionLocalizer::Impl {
   std::deque<PendingFrame> pending_frames_;
   LocalizeSummary summary_;
   Eigen::Vector2d first_pose_xy_ = Eigen::Vector2d::Zero();
-  double segment_wait_s_ = 0, fuse_s_ = 0, track_s_ = 0, accumulate_s_ = 0;
+  double segment_wait_s_ = 0, fuse_s_ = 0, track_s_ = 0, accumulate_s_ = 0, correct_s_ = 0;
 };
 
 absl::StatusOr<std::unique_ptr<SessionLocalizer>> SessionLocalizer::Create(

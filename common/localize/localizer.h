@@ -69,6 +69,7 @@ struct LocalizeSummary {
   int64_t fruits_with_tree = 0;
   int64_t trunks_detected = 0;
   std::string tree_source;  // "imported", "detected", "none"
+  std::string pose_correction;  // LiDAR pose correction report (empty: disabled)
   std::string refinement_report;
   bool refinement_converged = false;
   double refinement_initial_cost = 0.0;

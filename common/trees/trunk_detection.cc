@@ -106,45 +106,92 @@ std::optional<std::pair<Eigen::Vector2d, double>> FitCircle(
   return std::make_pair(center, std::sqrt(r2));
 }
 
-// Marks candidates off their row's tree lattice (see TrunkOptions::lattice_posts).
-void MarkOffLattice(std::vector<DetectedTrunk>& candidates, const TrunkOptions& options) {
+// Marks candidates off their row's tree lattice (see TrunkOptions::lattice_posts). The lattice
+// (spacing and phase) is fitted to the candidates the canopy cue keeps (`tree_like`) only:
+// posts stand at half a spacing, so with few trees the gaps of all candidates would give half
+// the spacing and every post would fit.
+void MarkOffLattice(std::vector<DetectedTrunk>& candidates, const std::vector<bool>& tree_like,
+                    const TrunkOptions& options) {
   std::vector<Eigen::Vector3d> positions;
-  for (const DetectedTrunk& t : candidates) positions.push_back(t.position);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (tree_like[i]) positions.push_back(candidates[i].position);
+  }
+  if (positions.size() < 3) return;
   const Eigen::Vector2d along = AlongRowDirection(positions);
   const Eigen::Vector2d across(-along.y(), along.x());
   std::vector<size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return across.dot(positions[a].head<2>()) < across.dot(positions[b].head<2>());
-  });
+  auto across_of = [&](size_t i) { return across.dot(candidates[i].position.head<2>()); };
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return across_of(a) < across_of(b); });
   std::vector<std::vector<size_t>> rows(1);
   for (size_t k = 0; k < order.size(); ++k) {
-    if (k > 0 &&
-        across.dot((positions[order[k]] - positions[order[k - 1]]).head<2>()) > options.row_gap_m) {
+    if (k > 0 && across_of(order[k]) - across_of(order[k - 1]) > options.row_gap_m) {
       rows.emplace_back();
     }
     rows.back().push_back(order[k]);
   }
-  for (std::vector<size_t>& row : rows) {
-    if (row.size() < 4) continue;
-    std::vector<double> s;
-    for (const size_t i : row) s.push_back(along.dot(positions[i].head<2>()));
-    std::vector<double> sorted = s;
-    std::sort(sorted.begin(), sorted.end());
-    std::vector<float> gaps;
-    for (size_t k = 1; k < sorted.size(); ++k) {
-      gaps.push_back(static_cast<float>(sorted[k] - sorted[k - 1]));
+  for (const std::vector<size_t>& row : rows) {
+    std::vector<double> s;  // along-row coordinates of the row's tree-like candidates
+    for (const size_t i : row) {
+      if (tree_like[i]) s.push_back(along.dot(candidates[i].position.head<2>()));
     }
-    const double spacing = Percentile(gaps, 0.5);
+    if (row.size() < 4 || s.size() < 3) continue;
+    std::sort(s.begin(), s.end());
+    std::vector<float> gaps;
+    for (size_t k = 1; k < s.size(); ++k) gaps.push_back(static_cast<float>(s[k] - s[k - 1]));
+    double spacing = Percentile(gaps, 0.5);
     if (!(spacing > 1e-3)) continue;
-    std::complex<double> phase_sum = 0.0;
-    for (const double v : s) phase_sum += std::polar(1.0, 2.0 * M_PI * v / spacing);
-    const double phase = std::arg(phase_sum) * spacing / (2.0 * M_PI);
-    for (size_t k = 0; k < row.size(); ++k) {
-      const double offset = std::remainder(s[k] - phase, spacing);
-      candidates[row[k]].off_lattice = std::abs(offset) > options.lattice_tolerance * spacing;
+    // s ~ phase + n * spacing with integer n: a least-squares refit absorbs a spacing a little
+    // off the median gap (which would otherwise add up along a long row).
+    double phase = s.front();
+    for (int iteration = 0; iteration < 3; ++iteration) {
+      double sn = 0, snn = 0, ss = 0, sns = 0, count = 0;
+      for (const double v : s) {
+        const double n = std::round((v - phase) / spacing);
+        if (std::abs(v - phase - n * spacing) > options.lattice_tolerance * spacing) continue;
+        sn += n, snn += n * n, ss += v, sns += n * v, count += 1;
+      }
+      const double det = count * snn - sn * sn;
+      if (count < 3 || std::abs(det) < 1e-9) break;
+      const double b = (count * sns - sn * ss) / det;
+      if (!(b > 1e-3)) break;
+      phase = (ss - b * sn) / count;
+      spacing = b;
+    }
+    for (const size_t i : row) {
+      const double v = along.dot(candidates[i].position.head<2>());
+      candidates[i].off_lattice =
+          std::abs(std::remainder(v - phase, spacing)) > options.lattice_tolerance * spacing;
     }
   }
+}
+
+// Candidates closer than merge_distance_m are one stem (two arcs of a trunk seen from both
+// sides of the row, offset by odometry drift): the point-weighted mean, the larger radius.
+std::vector<DetectedTrunk> MergeClose(std::vector<DetectedTrunk> candidates, double distance) {
+  std::vector<DetectedTrunk> out;
+  std::sort(candidates.begin(), candidates.end(),
+            [](const DetectedTrunk& a, const DetectedTrunk& b) { return a.points > b.points; });
+  std::vector<bool> used(candidates.size(), false);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (used[i]) continue;
+    DetectedTrunk merged = candidates[i];
+    Eigen::Vector3d sum = candidates[i].position * candidates[i].points;
+    for (size_t j = i + 1; j < candidates.size(); ++j) {
+      if (used[j] ||
+          (candidates[j].position - candidates[i].position).head<2>().norm() > distance) {
+        continue;
+      }
+      used[j] = true;
+      sum += candidates[j].position * candidates[j].points;
+      merged.points += candidates[j].points;
+      merged.radius_m = std::max(merged.radius_m, candidates[j].radius_m);
+    }
+    merged.position = sum / merged.points;
+    out.push_back(merged);
+  }
+  return out;
 }
 
 }  // namespace
@@ -168,7 +215,8 @@ absl::Status TrunkOptions::Validate() const {
   if (!(canopy_band_min_m < canopy_band_max_m) ||
       !(canopy_inner_radius_m >= 0.0 && canopy_inner_radius_m < canopy_radius_m) ||
       !(post_canopy_ratio >= 0.0) || min_canopy_points < 0 ||
-      !(lattice_tolerance > 0.0 && lattice_tolerance < 0.5) || !(row_gap_m > 0.0)) {
+      !(lattice_tolerance > 0.0 && lattice_tolerance < 0.5) || !(row_gap_m > 0.0) ||
+      !(merge_distance_m >= 0.0)) {
     return absl::InvalidArgumentError("invalid post classification options");
   }
   return absl::OkStatus();
@@ -260,24 +308,35 @@ absl::StatusOr<TrunkDetection> DetectTrunks(const std::vector<Eigen::Vector3f>& 
       continue;
     }
     DetectedTrunk trunk;
-    trunk.position = Eigen::Vector3d(center.x(), center.y(), ground.At(center.x(), center.y()));
+    trunk.position = Eigen::Vector3d(center.x(), center.y(), 0.0);
     trunk.radius_m = radius;
     trunk.points = static_cast<int>(xy.size());
-    for (const Eigen::Vector3f& p : band) {
-      const double d = (p.head<2>().cast<double>() - center).norm();
-      trunk.canopy_points += d >= options.canopy_inner_radius_m && d <= options.canopy_radius_m;
-    }
     candidates.push_back(trunk);
   }
+  candidates = MergeClose(std::move(candidates), options.merge_distance_m);
+  for (DetectedTrunk& t : candidates) {
+    const Eigen::Vector2d center = t.position.head<2>();
+    t.position.z() = ground.At(center.x(), center.y());
+    for (const Eigen::Vector3f& p : band) {
+      const double d = (p.head<2>().cast<double>() - center).norm();
+      t.canopy_points += d >= options.canopy_inner_radius_m && d <= options.canopy_radius_m;
+    }
+  }
 
-  if (options.classify_posts && options.lattice_posts) MarkOffLattice(candidates, options);
   std::vector<float> canopy;
   for (const DetectedTrunk& t : candidates) canopy.push_back(static_cast<float>(t.canopy_points));
   const double median = canopy.empty() ? 0.0 : Percentile(canopy, 0.5);
-  for (DetectedTrunk& t : candidates) {
-    t.is_post = options.classify_posts &&
-                (t.off_lattice || t.canopy_points < options.post_canopy_ratio * median ||
-                 t.canopy_points < options.min_canopy_points);
+  std::vector<bool> tree_like;
+  for (const DetectedTrunk& t : candidates) {
+    tree_like.push_back(t.canopy_points >= options.post_canopy_ratio * median &&
+                        t.canopy_points >= options.min_canopy_points);
+  }
+  if (options.classify_posts && options.lattice_posts) {
+    MarkOffLattice(candidates, tree_like, options);
+  }
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    DetectedTrunk& t = candidates[i];
+    t.is_post = options.classify_posts && (t.off_lattice || !tree_like[i]);
     (t.is_post ? detection.posts : detection.trunks).push_back(t);
   }
   return detection;

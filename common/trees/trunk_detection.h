@@ -31,8 +31,13 @@ struct TrunkOptions {
   // A trunk: vertical (its points span this share of the slice height), narrow.
   double min_height_fraction = 0.6;
   double min_radius_m = 0.02;
-  double max_radius_m = 0.10;
-  double max_extent_m = 0.30;
+  // Generous: odometry drift between the two sides of a row draws a trunk as two arcs offset
+  // by up to 15 cm, which one cluster holds (or two, merged below).
+  double max_radius_m = 0.18;
+  double max_extent_m = 0.45;
+  // Candidates closer than this are one stem (trees stand >= 2 x this from the posts between
+  // them).
+  double merge_distance_m = 0.25;
   // Posts versus trunks: a trunk carries a canopy that starts right above it. Points in a low
   // canopy band above the ground within canopy_radius_m of the axis (beyond
   // canopy_inner_radius_m, the pole itself) are counted; a candidate with fewer than
@@ -46,12 +51,14 @@ struct TrunkOptions {
   double canopy_band_max_m = 0.8;
   double canopy_radius_m = 0.3;
   double canopy_inner_radius_m = 0.1;
-  double post_canopy_ratio = 0.3;
+  // On the simulator's maps posts hold 0.15-0.4 x the median, trees 0.85-1.15 x.
+  double post_canopy_ratio = 0.6;
   int min_canopy_points = 10;
-  // Second cue: trees stand on a regular lattice along their row (spacing: the median gap of
-  // consecutive candidates), posts between them. A candidate more than lattice_tolerance x the
-  // spacing off the row's lattice (phase: circular mean over its candidates) is a post. Rows
-  // (split at row_gap_m across) with fewer than 4 candidates skip this cue.
+  // Second cue: trees stand on a regular lattice along their row, posts between them (at half
+  // a spacing). The lattice is fitted to the candidates the canopy cue keeps (spacing: their
+  // median gap, then spacing and phase by least squares over their lattice indices); a
+  // candidate more than lattice_tolerance x the spacing off it is a post. Rows (split at
+  // row_gap_m across) with fewer than 4 candidates or 3 canopy-kept ones skip this cue.
   bool lattice_posts = true;
   double lattice_tolerance = 0.25;
   double row_gap_m = 1.5;
@@ -62,7 +69,7 @@ struct TrunkOptions {
 struct DetectedTrunk {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // axis at ground height, map frame
   double radius_m = 0.0;
-  int points = 0;         // slice points of its cluster
+  int points = 0;         // slice points of its cluster(s)
   int canopy_points = 0;  // in the canopy band around it
   bool is_post = false;
   bool off_lattice = false;

@@ -112,6 +112,8 @@ absl::StatusOr<v1::GetCountsResponse> ServiceCore::GetCounts(const Principal& p,
     row->set_row(c.row);
     row->set_tree(c.tree);
     row->set_count(c.count);
+    row->set_mean_diameter_m(c.mean_diameter_m);
+    row->set_sized(c.sized);
     total += c.count;
   }
   out.set_total(total);

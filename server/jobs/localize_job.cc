@@ -113,6 +113,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"fruits_with_tree", s.fruits_with_tree},
           {"trunks_detected", s.trunks_detected},
           {"tree_source", s.tree_source},
+          {"pose_correction", s.pose_correction},
           {"refinement",
            {{"report", s.refinement_report},
             {"usable", s.refinement_converged},

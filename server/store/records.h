@@ -148,6 +148,8 @@ struct CountRecord {
   std::string row;
   std::string tree;
   int64_t count = 0;
+  double mean_diameter_m = 0;  // over the sized fruits; 0 when none
+  int64_t sized = 0;
 };
 
 struct IdentityRecord {

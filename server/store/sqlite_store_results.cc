@@ -264,7 +264,7 @@ absl::StatusOr<std::vector<CountRecord>> SqliteStore::CountFruits(int64_t orchar
     }
     std::string sql = absl::StrCat(
         "SELECT s.id, s.date, ", row_expr, ", ", tree_expr,
-        ", COUNT(f.id) FROM sessions s LEFT JOIN fruits f ON f.session_id = s.id LEFT JOIN "
+        ", COUNT(f.id), COALESCE(AVG(f.diameter_m), 0), COUNT(f.diameter_m) FROM sessions s LEFT JOIN fruits f ON f.session_id = s.id LEFT JOIN "
         "trees t ON t.id = f.tree_id LEFT JOIN orchard_rows r ON r.id = t.row_id "
         "WHERE s.orchard_id = ?",
         session_id ? " AND s.id = ?" : "", " GROUP BY ", group, " ORDER BY s.date, s.id, 3, 4");
@@ -275,7 +275,8 @@ absl::StatusOr<std::vector<CountRecord>> SqliteStore::CountFruits(int64_t orchar
     while (true) {
       ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
       if (!row) break;
-      out.push_back(CountRecord{st.Int(0), st.Text(1), st.Text(2), st.Text(3), st.Int(4)});
+      out.push_back(CountRecord{st.Int(0), st.Text(1), st.Text(2), st.Text(3), st.Int(4),
+                                st.Real(5), st.Int(6)});
     }
     return out;
   });

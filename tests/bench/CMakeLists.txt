@@ -32,3 +32,12 @@ if(TARGET orchard_localize)
   target_link_libraries(trunk_debug PRIVATE orchard_bag orchard_localize)
   orchard_warnings(trunk_debug)
 endif()
+
+# LiDAR pose correction on a session bag: ms per scan, corrections, pass-to-pass trunk
+# agreement raw vs corrected (see the file).
+if(TARGET orchard_fusion AND TARGET orchard_bag AND TARGET orchard_trees)
+  add_executable(pose_correction_bench pose_correction_bench.cc)
+  target_link_libraries(pose_correction_bench PRIVATE
+    orchard_fusion orchard_bag orchard_trees nlohmann_json::nlohmann_json)
+  orchard_warnings(pose_correction_bench)
+endif()

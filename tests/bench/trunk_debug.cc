@@ -2,13 +2,14 @@
 //
 // Trunk detection on a real session map: streams one session's bags into a trajectory, a LiDAR
 // point window and a voxel map the way common/localize/localizer.cc does (range crop 8 m for the
-// window, 6 m around the sensor for the 5 cm map), runs trees::DetectTrunks and prints trunks,
-// posts and the rejected clusters. With the simulator's ground truth it scores the detection:
-// per true tree the nearest trunk and its distance, the false detections, and whether
-// trees::LayoutFromTrunks names the trunks like the simulator.
+// window, 6 m around the sensor for the 5 cm map, every 4th scan in the map), runs
+// trees::DetectTrunks and prints trunks, posts and the rejected clusters. With the simulator's
+// ground truth it scores the detection: per true tree the nearest trunk and its distance, the false
+// detections, and whether trees::LayoutFromTrunks names the trunks like the simulator.
 //
 //   trunk_debug --bag B [--bag B2...] [--cache MAP.bin] [--ply MAP.ply]
 //               [--truth ground_truth.json --session K] [--opt name=value ...] [--verbose]
+//               [--map-every N]   # every Nth scan into the map (default 4, as the pipeline)
 //   trunk_debug --cache MAP.bin ...   # an existing cache: no bag needed
 //
 // --cache: when the file exists the map is read from it (no streaming), otherwise it is written
@@ -62,7 +63,8 @@ void CropRange(orchard::fusion::LidarScan* scan, double range) {
 // window is emptied behind each added scan).
 class MapSink : public orchard::bag::SensorSink {
  public:
-  MapSink() : map_(orchard::fusion::VoxelMapOptions{kMapVoxelM}) {}
+  explicit MapSink(int map_every)
+      : map_(orchard::fusion::VoxelMapOptions{kMapVoxelM}), map_every_(map_every) {}
 
   absl::Status OnCameraModel(const orchard::geometry::CameraModel&, double) override {
     return absl::OkStatus();
@@ -102,7 +104,11 @@ class MapSink : public orchard::bag::SensorSink {
       } else if (!added.ok()) {
         return added.status();
       } else {
-        ++scans_used_;
+        if (scans_used_++ % map_every_ != 0) {
+          window_.DropBefore(scan.stamp_s - 1.0);
+          pending_.erase(pending_.begin());
+          continue;
+        }
         const Eigen::Vector3f c = trajectory_.AtClamped(scan.stamp_s).translation().cast<float>();
         const float r2 = static_cast<float>(kMapRangeM * kMapRangeM);
         std::vector<Eigen::Vector3f> cropped;
@@ -123,6 +129,7 @@ class MapSink : public orchard::bag::SensorSink {
   orchard::fusion::PointWindow window_;
   orchard::fusion::VoxelMap map_;
   std::vector<orchard::fusion::LidarScan> pending_;
+  int map_every_ = 1;
   Eigen::Vector2d first_pose_xy_ = Eigen::Vector2d::Zero();
   int scans_used_ = 0;
 };
@@ -184,6 +191,7 @@ bool SetOption(TrunkOptions* o, const std::string& name, double v) {
       {"post_canopy_ratio", &o->post_canopy_ratio},
       {"lattice_tolerance", &o->lattice_tolerance},
       {"row_gap_m", &o->row_gap_m},
+      {"merge_distance_m", &o->merge_distance_m},
   };
   std::map<std::string, int*> ints = {{"ground_min_points", &o->ground_min_points},
                                       {"ground_smooth_cells", &o->ground_smooth_cells},
@@ -222,6 +230,7 @@ int main(int argc, char** argv) {
   std::string cache, ply, truth_path;
   int session = 0;
   bool verbose = false;
+  int map_every = 4;  // LocalizeOptions::pipeline.map_every_n_scans
   TrunkOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -236,6 +245,8 @@ int main(int argc, char** argv) {
       truth_path = argv[++i];
     } else if (a == "--session" && has_value) {
       session = std::atoi(argv[++i]);
+    } else if (a == "--map-every" && has_value) {
+      map_every = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--verbose") {
       verbose = true;
     } else if (a == "--opt" && has_value) {
@@ -249,7 +260,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s --bag B [--bag B2] [--cache MAP.bin] [--ply MAP.ply] "
-                   "[--truth ground_truth.json --session K] [--opt name=value] [--verbose]\n",
+                   "[--truth ground_truth.json --session K] [--opt name=value] [--verbose] "
+                   "[--map-every N]\n",
                    argv[0]);
       return 2;
     }
@@ -262,7 +274,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "no bag given and no readable --cache\n");
       return 2;
     }
-    MapSink sink;
+    MapSink sink(map_every);
     orchard::bag::StreamStats stats;
     absl::Status status = orchard::bag::StreamSession(bags, orchard::bag::SensorProfile(),
                                                       orchard::bag::StreamOptions(), sink, &stats);
@@ -273,8 +285,8 @@ int main(int argc, char** argv) {
     }
     points = sink.Points();
     first_xy = sink.first_pose_xy();
-    std::printf("streamed %llu scans (%d in the map), %llu poses\n",
-                static_cast<unsigned long long>(stats.scans), sink.scans_used(),
+    std::printf("streamed %llu scans (%d used, every %d in the map), %llu poses\n",
+                static_cast<unsigned long long>(stats.scans), sink.scans_used(), map_every,
                 static_cast<unsigned long long>(stats.poses));
     if (!cache.empty()) WriteCache(cache, points, first_xy);
   }
@@ -365,7 +377,8 @@ int main(int argc, char** argv) {
                 t.off_lattice ? " off-lattice" : "");
   }
   // Trees the session's map covers (some ground near them): a tree far outside is not counted.
-  int found = 0, counted = 0, id_ok = 0;
+  int found = 0, counted = 0, id_ok = 0, near = 0;
+  std::vector<Eigen::Vector2d> offsets;  // detection - truth, matches within 0.3 m
   double max_error = 0.0;
   std::vector<bool> matched(trunk_positions.size(), false);
   std::printf("truth (session %d, odom frame):\n", session);
@@ -397,15 +410,22 @@ int main(int argc, char** argv) {
       }
     }
     const bool ok = best_d <= 0.10;
-    if (ok) {
-      ++found;
+    if (best_d <= 0.3) {
       matched[best] = true;
+      offsets.push_back(trunk_positions[best].head<2>() - t.odom.head<2>());
       max_error = std::max(max_error, best_d);
       id_ok += id == t.id;
+      ++near;
     }
-    std::printf("  %s (%7.3f %7.3f %7.3f): nearest trunk %.3f m (id %s)%s, nearest post %.2f m\n",
-                t.id.c_str(), t.odom.x(), t.odom.y(), t.odom.z(), best_d, id.c_str(),
-                ok ? "" : "  MISSED", post_d);
+    found += ok;
+    const Eigen::Vector2d offset =
+        best >= 0 ? Eigen::Vector2d(trunk_positions[best].head<2>() - t.odom.head<2>())
+                  : Eigen::Vector2d::Zero();
+    std::printf(
+        "  %s (%7.3f %7.3f %7.3f): nearest trunk %.3f m (%+.3f %+.3f, id %s)%s, nearest post "
+        "%.2f m\n",
+        t.id.c_str(), t.odom.x(), t.odom.y(), t.odom.z(), best_d, offset.x(), offset.y(),
+        id.c_str(), ok ? "" : "  MISSED", post_d);
   }
   int false_detections = 0;
   for (size_t k = 0; k < trunk_positions.size(); ++k) {
@@ -413,7 +433,27 @@ int main(int argc, char** argv) {
     ++false_detections;
     std::printf("  false trunk (%7.3f %7.3f)\n", trunk_positions[k].x(), trunk_positions[k].y());
   }
-  std::printf("SUMMARY found %d/%d max_error %.3f false %d ids_ok %d/%d posts %zu\n", found,
-              counted, max_error, false_detections, id_ok, found, detection->posts.size());
+  // Odometry drift shifts the whole map: a trunk seen from both sides of the row is the mean of
+  // two drifted arcs, about the drift halfway through the walk, for every tree alike. The
+  // residual after the session's median offset is the detector's own error.
+  Eigen::Vector2d common = Eigen::Vector2d::Zero();
+  double max_residual = 0.0;
+  int found_residual = 0;
+  if (!offsets.empty()) {
+    std::vector<double> ox, oy;
+    for (const Eigen::Vector2d& o : offsets) ox.push_back(o.x()), oy.push_back(o.y());
+    std::nth_element(ox.begin(), ox.begin() + ox.size() / 2, ox.end());
+    std::nth_element(oy.begin(), oy.begin() + oy.size() / 2, oy.end());
+    common = Eigen::Vector2d(ox[ox.size() / 2], oy[oy.size() / 2]);
+    for (const Eigen::Vector2d& o : offsets) {
+      max_residual = std::max(max_residual, (o - common).norm());
+      found_residual += (o - common).norm() <= 0.10;
+    }
+  }
+  std::printf(
+      "SUMMARY true %d within10cm %d max_err %.3f | common_offset (%+.3f %+.3f) within10cm_after "
+      "%d max_residual %.3f | false %d ids_ok %d/%d posts %zu\n",
+      counted, found, max_error, common.x(), common.y(), found_residual, max_residual,
+      false_detections, id_ok, near, detection->posts.size());
   return 0;
 }

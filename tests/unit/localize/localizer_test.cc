@@ -15,6 +15,9 @@ LocalizeOptions MaskOptions() {
   LocalizeOptions o;
   o.segmentation.backend = "masks";
   o.pipeline.threads = 1;
+  // The scene is a wall and floating spheres: scan-to-map registration is degenerate along the
+  // wall there (tested on structured scenes in tests/unit/fusion/pose_corrector_test.cc).
+  o.pose_correction.enabled = false;
   return o;
 }
 

@@ -191,6 +191,24 @@ TEST(TrunkDetectionTest, FindsTrunksAndTellsPostsApart) {
   }
 }
 
+// The tiny scenario: three trees and a post at each row end, half a spacing out. Too few
+// candidates for the gaps alone to give the spacing (half of them are half a spacing): the
+// canopy cue must tell the posts apart, and the lattice must not take them for trees.
+TEST(TrunkDetectionTest, ThreeTreesAndTheirEndPosts) {
+  const Orchard orchard = MakeOrchard(1, 3, TinyWorldFromOdom().inverse(), 5);
+  const auto detection = DetectTrunks(orchard.points);
+  ASSERT_TRUE(detection.ok()) << detection.status();
+  const std::vector<Eigen::Vector3d> truth = Positions(orchard.trees);
+  ASSERT_EQ(detection->trunks.size(), 3u);
+  ASSERT_EQ(detection->posts.size(), 2u);
+  for (const DetectedTrunk& t : detection->trunks) {
+    EXPECT_LT(NearestDistance(t.position, truth), 0.02);
+  }
+  for (const DetectedTrunk& p : detection->posts) {
+    EXPECT_LT(NearestDistance(p.position, orchard.posts), 0.02);
+  }
+}
+
 TEST(TrunkDetectionTest, EmptyAndInvalid) {
   const auto empty = DetectTrunks({});
   ASSERT_TRUE(empty.ok());

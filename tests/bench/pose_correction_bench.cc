@@ -1,0 +1,351 @@
+// Copyright 2024 Orchard4D authors.
+//
+// LiDAR pose correction on a session bag: streams the bag, runs fusion::PoseCorrector on every
+// scan (odometry from /Odometry), prints the registration time per scan, the correction
+// map_from_odom over time, and a consistency check: trunks detected (trees::DetectTrunks) in a
+// 5 cm map of the first pass and in one of the return pass (split where the odometry yaw has
+// turned by 90 degrees from the start), with the raw odometry and with the correction. The
+// pass-to-pass disagreement of the same trunk shows the drift; with --truth it also scores
+// each pass against the simulator's trees (the odom frame of ground_truth.json's
+// world_from_odom: the drift starts at zero there, as the correction does).
+//
+//   pose_correction_bench --bag B [--bag B2] [--truth ground_truth.json --session K]
+//                         [--opt name=value ...] [--disable] [--print-every S]
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fusion/point_window.h"
+#include "fusion/pose_corrector.h"
+#include "fusion/trajectory.h"
+#include "fusion/voxel_map.h"
+#include "server/bag/frame_source.h"
+#include "trees/trunk_detection.h"
+
+namespace {
+
+using orchard::fusion::PoseCorrector;
+using orchard::fusion::PoseCorrectorOptions;
+using orchard::geometry::Pose;
+
+constexpr double kMapRangeM = 6.0;   // as the localizer's map (pipeline.map_max_range_m)
+constexpr double kMapVoxelM = 0.05;  // pipeline.map_voxel_m
+constexpr double kPi = 3.14159265358979323846;
+
+double Yaw(const Pose& pose) {
+  const Eigen::Vector3d x = pose.linear().col(0);
+  return std::atan2(x.y(), x.x());
+}
+
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+class CorrectionSink : public orchard::bag::SensorSink {
+ public:
+  explicit CorrectionSink(PoseCorrectorOptions options)
+      : corrector_(options),
+        maps_{orchard::fusion::VoxelMap({kMapVoxelM}), orchard::fusion::VoxelMap({kMapVoxelM}),
+              orchard::fusion::VoxelMap({kMapVoxelM}), orchard::fusion::VoxelMap({kMapVoxelM})} {}
+
+  absl::Status OnCameraModel(const orchard::geometry::CameraModel&, double) override {
+    return absl::OkStatus();
+  }
+  absl::Status OnStaticTransform(const std::string& parent, const std::string& child,
+                                 const Pose& parent_from_child) override {
+    if (parent == "body" && child == "os_sensor") body_from_lidar_ = parent_from_child;
+    return absl::OkStatus();
+  }
+  absl::Status OnPose(const orchard::fusion::PoseSample& pose) override {
+    if (odometry_.empty()) first_yaw_ = Yaw(pose.map_from_body);
+    if (absl::Status s = odometry_.Add(pose); !s.ok()) return s;
+    return Advance(false);
+  }
+  absl::Status OnScan(orchard::fusion::LidarScan scan) override {
+    pending_.push_back(std::move(scan));
+    return Advance(false);
+  }
+  absl::Status OnFrame(orchard::fusion::CameraFrame) override { return absl::OkStatus(); }
+
+  absl::Status Finish() { return Advance(true); }
+
+  const PoseCorrector& corrector() const { return corrector_; }
+  const std::vector<PoseCorrector::ScanResult>& results() const { return results_; }
+  // 0: raw pass 1, 1: raw pass 2, 2: corrected pass 1, 3: corrected pass 2.
+  const orchard::fusion::VoxelMap& map(int k) const { return maps_[k]; }
+  double turn_time_s() const { return turn_time_s_; }
+
+ private:
+  absl::Status Advance(bool flush) {
+    while (!pending_.empty()) {
+      orchard::fusion::LidarScan& scan = pending_.front();
+      const absl::StatusOr<PoseCorrector::ScanResult> result =
+          corrector_.AddScan(scan, odometry_, body_from_lidar_);
+      if (absl::IsUnavailable(result.status())) {
+        if (!flush) break;
+      } else if (absl::IsOutOfRange(result.status())) {
+        // before the first pose
+      } else if (!result.ok()) {
+        return result.status();
+      } else {
+        results_.push_back(*result);
+        AddToMaps(scan, result->stamp_s);
+      }
+      pending_.erase(pending_.begin());
+    }
+    return absl::OkStatus();
+  }
+
+  // The scan deskewed with the raw odometry, within kMapRangeM of the sensor, into the raw map
+  // of its pass, and moved by the correction at its mid time into the corrected one.
+  void AddToMaps(const orchard::fusion::LidarScan& scan, double mid_s) {
+    const absl::StatusOr<orchard::fusion::PointCloudView> added =
+        window_.AddScan(scan, odometry_, body_from_lidar_);
+    if (!added.ok()) return;
+    const Pose odom = odometry_.AtClamped(mid_s);
+    const bool returning = std::abs(WrapAngle(Yaw(odom) - first_yaw_)) > kPi / 2;
+    if (returning && turn_time_s_ == 0.0) turn_time_s_ = mid_s;
+    const Eigen::Vector3f c = odom.translation().cast<float>();
+    const Eigen::Isometry3f correction = corrector_.MapFromOdom(mid_s).cast<float>();
+    const float r2 = static_cast<float>(kMapRangeM * kMapRangeM);
+    std::vector<Eigen::Vector3f> raw, corrected;
+    for (size_t i = 0; i < added->size; ++i) {
+      const Eigen::Vector3f p(added->x[i], added->y[i], added->z[i]);
+      if ((p - c).squaredNorm() > r2) continue;
+      raw.push_back(p);
+      corrected.push_back(correction * p);
+    }
+    maps_[returning ? 1 : 0].Add(raw);
+    maps_[returning ? 3 : 2].Add(corrected);
+    window_.DropBefore(scan.stamp_s);
+  }
+
+  PoseCorrector corrector_;
+  Pose body_from_lidar_ = Pose::Identity();
+  orchard::fusion::Trajectory odometry_;
+  orchard::fusion::PointWindow window_;
+  orchard::fusion::VoxelMap maps_[4];
+  std::vector<orchard::fusion::LidarScan> pending_;
+  std::vector<PoseCorrector::ScanResult> results_;
+  double first_yaw_ = 0.0;
+  double turn_time_s_ = 0.0;
+};
+
+bool SetOption(PoseCorrectorOptions* o, const std::string& name, double v) {
+  std::map<std::string, double*> doubles = {
+      {"min_range_m", &o->min_range_m},
+      {"max_range_m", &o->max_range_m},
+      {"scan_voxel_m", &o->scan_voxel_m},
+      {"map_voxel_m", &o->map_voxel_m},
+      {"shape_ratio", &o->shape_ratio},
+      {"max_ground_share", &o->max_ground_share},
+      {"ground_band_m", &o->ground_band_m},
+      {"min_std_m", &o->min_std_m},
+      {"max_correspondence_m", &o->max_correspondence_m},
+      {"kernel_sigma", &o->kernel_sigma},
+      {"max_step_translation_m", &o->max_step_translation_m},
+      {"max_step_rotation_rad", &o->max_step_rotation_rad},
+      {"map_keep_radius_m", &o->map_keep_radius_m},
+      {"deskew_step_s", &o->deskew_step_s},
+  };
+  std::map<std::string, int*> ints = {{"max_registration_points", &o->max_registration_points},
+                                      {"min_voxel_points", &o->min_voxel_points},
+                                      {"max_iterations", &o->max_iterations},
+                                      {"min_correspondences", &o->min_correspondences},
+                                      {"model", &o->model}};
+  if (auto it = doubles.find(name); it != doubles.end()) {
+    *it->second = v;
+  } else if (auto jt = ints.find(name); jt != ints.end()) {
+    *jt->second = static_cast<int>(v);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector2d> Trunks(const orchard::fusion::VoxelMap& map) {
+  std::vector<Eigen::Vector2d> out;
+  const absl::StatusOr<orchard::trees::TrunkDetection> detection =
+      orchard::trees::DetectTrunks(map.Points());
+  if (!detection.ok()) return out;
+  for (const auto& t : detection->trunks) out.push_back(t.position.head<2>());
+  for (const auto& t : detection->posts) out.push_back(t.position.head<2>());
+  return out;
+}
+
+struct Agreement {
+  int matched = 0;
+  double mean = 0.0;
+  double max = 0.0;
+  Eigen::Vector2d mean_offset = Eigen::Vector2d::Zero();  // b - a
+};
+
+// Each trunk of `a` with its nearest in `b` (within 0.3 m).
+Agreement Compare(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  Agreement out;
+  for (const Eigen::Vector2d& p : a) {
+    double best = 0.3;
+    const Eigen::Vector2d* match = nullptr;
+    for (const Eigen::Vector2d& q : b) {
+      if ((q - p).norm() < best) best = (q - p).norm(), match = &q;
+    }
+    if (match == nullptr) continue;
+    ++out.matched;
+    out.mean += best;
+    out.max = std::max(out.max, best);
+    out.mean_offset += *match - p;
+  }
+  if (out.matched > 0) {
+    out.mean /= out.matched;
+    out.mean_offset /= out.matched;
+  }
+  return out;
+}
+
+void PrintAgreement(const char* what, const Agreement& a, size_t na, size_t nb) {
+  std::printf("  %-34s %2d matched (of %zu, %zu)  mean %.4f m  max %.4f m  offset (%+.4f %+.4f)\n",
+              what, a.matched, na, nb, a.mean, a.max, a.mean_offset.x(), a.mean_offset.y());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> bags;
+  std::string truth_path;
+  int session = 0;
+  double print_every_s = 2.0;
+  PoseCorrectorOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--bag" && has_value) {
+      bags.emplace_back(argv[++i]);
+    } else if (a == "--truth" && has_value) {
+      truth_path = argv[++i];
+    } else if (a == "--session" && has_value) {
+      session = std::atoi(argv[++i]);
+    } else if (a == "--print-every" && has_value) {
+      print_every_s = std::atof(argv[++i]);
+    } else if (a == "--disable") {
+      options.enabled = false;
+    } else if (a == "--opt" && has_value) {
+      const std::string kv = argv[++i];
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos ||
+          !SetOption(&options, kv.substr(0, eq), std::atof(kv.c_str() + eq + 1))) {
+        std::fprintf(stderr, "unknown option %s\n", kv.c_str());
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr,
+                   "usage: %s --bag B [--bag B2] [--truth ground_truth.json --session K] "
+                   "[--opt name=value] [--disable] [--print-every S]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  if (bags.empty()) {
+    std::fprintf(stderr, "no --bag\n");
+    return 2;
+  }
+  if (absl::Status s = options.Validate(); !s.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
+    return 2;
+  }
+
+  CorrectionSink sink(options);
+  orchard::bag::StreamStats stats;
+  const auto start = std::chrono::steady_clock::now();
+  absl::Status status = orchard::bag::StreamSession(bags, orchard::bag::SensorProfile(),
+                                                    orchard::bag::StreamOptions(), sink, &stats);
+  if (status.ok()) status = sink.Finish();
+  if (!status.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
+    return 1;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const auto& results = sink.results();
+  std::vector<double> ms;
+  for (const auto& r : results) ms.push_back(r.ms);
+  std::sort(ms.begin(), ms.end());
+  const PoseCorrector::Stats& cs = sink.corrector().stats();
+  std::printf("streamed %llu scans, %llu points, %llu poses in %.1f s\n",
+              static_cast<unsigned long long>(stats.scans),
+              static_cast<unsigned long long>(stats.points),
+              static_cast<unsigned long long>(stats.poses), wall_s);
+  if (!ms.empty()) {
+    std::printf(
+        "corrector: %lld scans, mean %.2f ms/scan, median %.2f, p95 %.2f, max %.2f "
+        "(one core)\n",
+        static_cast<long long>(cs.scans), cs.total_ms / std::max<int64_t>(1, cs.scans),
+        ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back());
+  }
+  std::printf(
+      "registrations %lld, converged %lld, rejected %lld, mean fitness %.3f, mean iterations "
+      "%.1f, max step %.4f m, max correction %.4f m / %.3f deg, map voxels %zu\n",
+      static_cast<long long>(cs.registrations), static_cast<long long>(cs.registrations_converged),
+      static_cast<long long>(cs.registrations_rejected), cs.mean_fitness, cs.mean_iterations,
+      cs.max_step_m, cs.max_correction_m, cs.max_correction_yaw_rad * 180 / kPi, cs.map_voxels);
+
+  std::printf("corrections map_from_odom (t from the first scan):\n");
+  double next_print = -1e9;
+  const double t0 = results.empty() ? 0.0 : results.front().stamp_s;
+  for (const auto& r : results) {
+    if (r.stamp_s < next_print && &r != &results.back()) continue;
+    next_print = r.stamp_s + print_every_s;
+    const Eigen::Vector3d t = r.map_from_odom.translation();
+    std::printf("  t %6.1f s  (%+.4f %+.4f %+.4f) m  yaw %+.3f deg  corr %4d/%4d it %2d%s\n",
+                r.stamp_s - t0, t.x(), t.y(), t.z(), Yaw(r.map_from_odom) * 180 / kPi,
+                r.correspondences, r.points, r.iterations, r.rejected ? " REJECTED" : "");
+  }
+  std::printf("turn (yaw 90 deg from the start) at t %.1f s\n", sink.turn_time_s() - t0);
+
+  const std::vector<Eigen::Vector2d> raw1 = Trunks(sink.map(0));
+  const std::vector<Eigen::Vector2d> raw2 = Trunks(sink.map(1));
+  const std::vector<Eigen::Vector2d> cor1 = Trunks(sink.map(2));
+  const std::vector<Eigen::Vector2d> cor2 = Trunks(sink.map(3));
+  std::printf("pass-to-pass trunk/post disagreement (return minus first pass):\n");
+  PrintAgreement("raw odometry", Compare(raw1, raw2), raw1.size(), raw2.size());
+  PrintAgreement("corrected", Compare(cor1, cor2), cor1.size(), cor2.size());
+
+  if (truth_path.empty()) return 0;
+  std::ifstream in(truth_path);
+  const nlohmann::json truth = nlohmann::json::parse(in, nullptr, false);
+  if (truth.is_discarded() || !truth.contains("sessions") ||
+      session >= static_cast<int>(truth["sessions"].size())) {
+    std::fprintf(stderr, "cannot read session %d of %s\n", session, truth_path.c_str());
+    return 1;
+  }
+  Eigen::Matrix4d world_from_odom;
+  const nlohmann::json& m = truth["sessions"][session]["world_from_odom"];
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) world_from_odom(r, c) = m[r][c].get<double>();
+  }
+  const Eigen::Matrix4d odom_from_world = world_from_odom.inverse();
+  std::vector<Eigen::Vector2d> trees;
+  for (const nlohmann::json& t : truth["trees"]) {
+    const Eigen::Vector4d w(t["position"][0].get<double>(), t["position"][1].get<double>(),
+                            t["position"][2].get<double>(), 1.0);
+    trees.push_back((odom_from_world * w).head<2>());
+  }
+  std::printf("trunks against the true trees (detected minus truth; posts are not trees):\n");
+  auto score = [&](const char* what, const std::vector<Eigen::Vector2d>& detected) {
+    // Nearest true tree within 0.3 m: posts stand 0.5 m from trees, so they do not match.
+    PrintAgreement(what, Compare(trees, detected), trees.size(), detected.size());
+  };
+  score("raw odometry, first pass", raw1);
+  score("raw odometry, return pass", raw2);
+  score("corrected, first pass", cor1);
+  score("corrected, return pass", cor2);
+  return 0;
+}
