@@ -65,7 +65,16 @@ struct LocalizeOptions {
   tracking::TrackerOptions tracking;
   tracking::CountRuleOptions count;
   refinement::RefineOptions refinement;
-  tracking::ReidOptions reid;
+  // Re-identification gates: METHOD.md's (ours) values are 0.10 m and IoU 0.3. With tracks of
+  // both sides of a row (front caps ~4/3 r apart) they left a third of the duplicates unmerged
+  // on the tuning seed (row 101: count error 19.6 % -> 3.8 % with these); merges still need
+  // disjoint frame sets.
+  tracking::ReidOptions reid = [] {
+    tracking::ReidOptions r;
+    r.max_distance_m = 0.20;
+    r.min_iou = 0.10;
+    return r;
+  }();
   sizing::SizingOptions sizing;
   TreeOptions trees;
   PipelineOptions pipeline;

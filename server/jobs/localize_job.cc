@@ -234,6 +234,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   absl::Status streamed = bag::StreamSession(paths, profile, stream_options, async, &stats);
   absl::Status consumed = async.Close();
   if (streamed.ok()) streamed = consumed;
+  if (streamed.ok()) streamed = sink.Flush();
   if (!streamed.ok()) {
     std::string msg(streamed.message());
     for (size_t i = 0; i < bags.size(); ++i) {

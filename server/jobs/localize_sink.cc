@@ -126,10 +126,31 @@ absl::Status LocalizeSink::OnScan(fusion::LidarScan scan) {
 }
 
 absl::Status LocalizeSink::OnFrame(fusion::CameraFrame frame) {
-  if (!rig_set_) ORCHARD_RETURN_IF_ERROR(ResolveRig(frame.stamp_s));
+  if (!rig_set_) {
+    absl::Status rig = ResolveRig(frame.stamp_s);
+    if (!rig.ok()) {
+      // /tf_static or camera_info may follow the first images of the same instant.
+      if (!absl::IsFailedPrecondition(rig) ||
+          (!waiting_.empty() && frame.stamp_s - waiting_.front().stamp_s > 1.0)) {
+        return rig;
+      }
+      waiting_.push_back(std::move(frame));
+      return absl::OkStatus();
+    }
+  }
+  ORCHARD_RETURN_IF_ERROR(Flush());
   const double stamp = frame.stamp_s;
   ORCHARD_RETURN_IF_ERROR(localizer_->AddFrame(std::move(frame)));
   return on_frame_ ? on_frame_(stamp) : absl::OkStatus();
+}
+
+absl::Status LocalizeSink::Flush() {
+  if (waiting_.empty()) return absl::OkStatus();
+  if (!rig_set_) ORCHARD_RETURN_IF_ERROR(ResolveRig(waiting_.front().stamp_s));
+  std::vector<fusion::CameraFrame> frames = std::move(waiting_);
+  waiting_.clear();
+  for (fusion::CameraFrame& f : frames) ORCHARD_RETURN_IF_ERROR(localizer_->AddFrame(std::move(f)));
+  return absl::OkStatus();
 }
 
 }  // namespace orchard::jobs

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "geometry/rig_calibration.h"
 #include "localize/localizer.h"
@@ -37,6 +38,10 @@ class LocalizeSink : public bag::SensorSink {
   absl::Status OnScan(fusion::LidarScan scan) override;
   absl::Status OnFrame(fusion::CameraFrame frame) override;
 
+  // After the stream: frames still waiting for the rig are given to the localizer, or the reason
+  // the rig could not be resolved is returned.
+  absl::Status Flush();
+
   const std::vector<std::string>& warnings() const { return warnings_; }
   // Where the rig came from ("bag" / "calibration file" per part), once resolved.
   const std::string& rig_source() const { return rig_source_; }
@@ -54,6 +59,8 @@ class LocalizeSink : public bag::SensorSink {
   bool rig_set_ = false;
   std::string rig_source_;
   std::vector<std::string> warnings_;
+  // Frames that came before the calibration messages (same stamps), at most ~1 s of them.
+  std::vector<fusion::CameraFrame> waiting_;
 };
 
 }  // namespace orchard::jobs

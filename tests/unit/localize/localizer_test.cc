@@ -122,7 +122,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["tracking.min_iou"], 0.2);
   EXPECT_EQ(back["count.min_consecutive_frames"], 3);
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
-  EXPECT_EQ(back["reid.max_distance_m"], 0.10);
+  EXPECT_EQ(back["reid.max_distance_m"], 0.20);
 }
 
 TEST(OptionsTableTest, UnknownKeysAndWrongTypesNameTheKey) {
