@@ -41,7 +41,8 @@ std::vector<trees::TreeLayoutEntry> Moved(const std::vector<trees::TreeLayoutEnt
 }
 
 // ICP from identity locks on a neighbour tree when the layout is off by more than half a
-// spacing (sessions start metres apart): try whole-tree shifts along the row and a few yaws,
+// spacing (sessions start metres and up to ~15 deg apart): try whole-tree shifts along the row
+// and yaws up to 20 deg,
 // keep the fit with the most matched trees, then the smallest residual.
 absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
     const std::vector<trees::TreeLayoutEntry>& layout, const std::vector<Eigen::Vector3d>& trunks,
@@ -53,13 +54,19 @@ absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
     pivot += t.position.head<2>();
   }
   pivot /= static_cast<double>(layout.size());
+  Eigen::Vector2d trunk_centroid = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3d& t : trunks) trunk_centroid += t.head<2>();
+  if (!trunks.empty()) trunk_centroid /= static_cast<double>(trunks.size());
+  // Frames of two sessions differ by metres: start from the centroids on top of each other.
+  const Eigen::Vector2d base =
+      trunks.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero()) : Eigen::Vector2d(trunk_centroid - pivot);
   const Eigen::Vector2d along = trees::AlongRowDirection(positions);
   const double spacing = MedianSpacing(layout);
   std::optional<trees::LayoutAlignment> best;
   for (int k = -max_shift_trees; k <= max_shift_trees; ++k) {
-    for (double yaw_deg : {0.0, -5.0, 5.0, -10.0, 10.0}) {
+    for (double yaw_deg : {0.0, -5.0, 5.0, -10.0, 10.0, -15.0, 15.0, -20.0, 20.0}) {
       const std::vector<trees::TreeLayoutEntry> start =
-          Moved(layout, pivot, yaw_deg * M_PI / 180.0, along * (k * spacing));
+          Moved(layout, pivot, yaw_deg * M_PI / 180.0, base + along * (k * spacing));
       absl::StatusOr<trees::LayoutAlignment> fit =
           trees::AlignLayoutToTrunks(start, trunks, options);
       if (!fit.ok()) continue;

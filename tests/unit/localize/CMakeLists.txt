@@ -1,4 +1,4 @@
-add_executable(localize_test localizer_test.cc synthetic_scene.cc)
+add_executable(localize_test localizer_test.cc synthetic_scene.cc tree_step_test.cc)
 target_include_directories(localize_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(localize_test PRIVATE orchard_localize GTest::gtest GTest::gtest_main)
 orchard_warnings(localize_test)

@@ -1,0 +1,82 @@
+#include "localize/tree_step.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace orchard::localize {
+namespace {
+
+// A voxel-map-like cloud: ground at z = -1.5, trunks (r 5 cm, up to the canopy) with a canopy
+// blob each, in the session frame.
+std::vector<Eigen::Vector3f> OrchardMap(const std::vector<Eigen::Vector2d>& trunks) {
+  std::vector<Eigen::Vector3f> points;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const double ground = -1.5;
+  for (double x = -2; x <= 6; x += 0.05) {
+    for (double y = -6; y <= 2; y += 0.05) points.emplace_back(x, y, ground + 0.005 * u(rng));
+  }
+  for (const Eigen::Vector2d& t : trunks) {
+    for (double z = ground; z < ground + 0.6; z += 0.02) {
+      for (int a = 0; a < 24; ++a) {
+        const double th = a * 2 * M_PI / 24;
+        points.emplace_back(t.x() + 0.05 * std::cos(th), t.y() + 0.05 * std::sin(th), z);
+      }
+    }
+    for (int i = 0; i < 4000; ++i) {
+      const Eigen::Vector3f d(u(rng), u(rng), u(rng));
+      if (d.norm() > 1.0f) continue;
+      points.emplace_back(t.x() + 0.45 * d.x(), t.y() + 0.35 * d.y(), ground + 1.4 + 0.8 * d.z());
+    }
+  }
+  return points;
+}
+
+TEST(TreeStepTest, LayoutFromAnotherSessionIsAlignedToTheDetectedTrunks) {
+  // The layout as imported (first session's frame): three trees 1 m apart along x.
+  TreeLayout layout;
+  for (int i = 0; i < 3; ++i) {
+    layout.trees.push_back({"T0" + std::to_string(i + 1), "R1", Eigen::Vector3d(i, 0, -1.5)});
+  }
+  layout.in_session_frame = false;
+  // This session's frame: rotated by 13 deg and shifted by 1.5 m, like two simulated visits.
+  const Eigen::Rotation2Dd r(13.0 * M_PI / 180.0);
+  const Eigen::Vector2d shift(1.2, -1.5);
+  std::vector<Eigen::Vector2d> trunks;
+  for (const auto& t : layout.trees) trunks.push_back(r * t.position.head<2>() + shift);
+  std::vector<Eigen::Vector3d> fruits;
+  for (const Eigen::Vector2d& t : trunks) fruits.emplace_back(t.x() + 0.2, t.y() - 0.3, -0.3);
+
+  LocalizeOptions options;
+  auto result = AssignFruitTrees(options, OrchardMap(trunks), layout, fruits, trunks[0]);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->source, "imported+aligned");
+  EXPECT_EQ(result->trunks_detected, 3);
+  EXPECT_EQ(result->fruit_tree, (std::vector<std::string>{"T01", "T02", "T03"}));
+}
+
+TEST(TreeStepTest, LayoutInThisSessionsFrameIsUsedAsIs) {
+  TreeLayout layout;
+  layout.trees.push_back({"A", "R1", Eigen::Vector3d(0, 0, 0)});
+  layout.trees.push_back({"B", "R1", Eigen::Vector3d(1, 0, 0)});
+  auto result = AssignFruitTrees(LocalizeOptions(), {}, layout,
+                                 {Eigen::Vector3d(0.9, 0.2, 1), Eigen::Vector3d(5, 5, 1)},
+                                 Eigen::Vector2d::Zero());
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->source, "imported");
+  EXPECT_EQ(result->fruit_tree, (std::vector<std::string>{"B", ""}));
+}
+
+TEST(TreeStepTest, NoLayoutAndNoTrunksLeavesFruitsWithoutTreeAndSaysSo) {
+  auto result = AssignFruitTrees(LocalizeOptions(), {}, TreeLayout(), {Eigen::Vector3d(0, 0, 0)},
+                                 Eigen::Vector2d::Zero());
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->source, "none");
+  EXPECT_EQ(result->fruit_tree, (std::vector<std::string>{""}));
+  EXPECT_FALSE(result->warnings.empty());
+}
+
+}  // namespace
+}  // namespace orchard::localize
