@@ -28,8 +28,7 @@ class StageTimer {
   }
   void Close() {
     if (name_.empty()) return;
-    summary_->stage_seconds[name_] +=
-        std::chrono::duration<double>(Clock::now() - start_).count();
+    summary_->stage_seconds[name_] += std::chrono::duration<double>(Clock::now() - start_).count();
     name_.clear();
   }
 
@@ -62,9 +61,9 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     ORCHARD_RETURN_IF_ERROR(timer.Begin("reidentify", 0.1));
     if (!options.reid.enabled) return absl::OkStatus();
     const size_t before = tracks.size();
-    ORCHARD_ASSIGN_OR_RETURN(tracking::ReidResult merged,
-                             tracking::Reidentify(input.camera, input.views, std::move(tracks),
-                                                  options.reid));
+    ORCHARD_ASSIGN_OR_RETURN(
+        tracking::ReidResult merged,
+        tracking::Reidentify(input.camera, input.views, std::move(tracks), options.reid));
     tracks = std::move(merged.tracks);
     summary.tracks_merged_by_reid += static_cast<int64_t>(before - tracks.size());
     return absl::OkStatus();
@@ -90,8 +89,7 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
 }  // namespace
 
 absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, AssemblyInput input,
-                                              LocalizeSummary summary,
-                                              const StageCallback& stage) {
+                                              LocalizeSummary summary, const StageCallback& stage) {
   LocalizeResult result;
   {
     StageTimer timer(&summary, stage);
@@ -129,9 +127,9 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
       }
       refinement::RefineOptions ro = options.refinement;
       ro.num_threads = std::max(1, options.pipeline.threads);
-      ORCHARD_ASSIGN_OR_RETURN(refinement::RefineResult refined,
-                               refinement::RefineFruitPositions(input.camera, input.views, fruits,
-                                                                ro));
+      ORCHARD_ASSIGN_OR_RETURN(
+          refinement::RefineResult refined,
+          refinement::RefineFruitPositions(input.camera, input.views, fruits, ro));
       if (refined.summary.usable) positions = refined.positions_map;
       summary.refinement_report = refined.summary.brief_report;
       summary.refinement_converged = refined.summary.usable;
@@ -142,9 +140,9 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("trees", 0.8));
-    ORCHARD_ASSIGN_OR_RETURN(TreeStepResult trees,
-                             AssignFruitTrees(options, input.map_points, input.layout, positions,
-                                              input.session_start));
+    ORCHARD_ASSIGN_OR_RETURN(
+        TreeStepResult trees,
+        AssignFruitTrees(options, input.map_points, input.layout, positions, input.session_start));
     summary.trunks_detected = trees.trunks_detected;
     summary.tree_source = trees.source;
     for (const std::string& w : trees.warnings) summary.warnings.push_back(w);

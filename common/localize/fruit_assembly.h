@@ -22,7 +22,6 @@ struct AssemblyInput {
 };
 
 absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, AssemblyInput input,
-                                              LocalizeSummary summary,
-                                              const StageCallback& stage);
+                                              LocalizeSummary summary, const StageCallback& stage);
 
 }  // namespace orchard::localize

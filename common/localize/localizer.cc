@@ -97,10 +97,10 @@ class SessionLocalizer::Impl {
     }
     if (frame.bgr.cols != rig_->camera.width || frame.bgr.rows != rig_->camera.height) {
       if (!frame.bgr.empty()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "image at t=", absl::StrFormat("%.3f", frame.stamp_s), " is ", frame.bgr.cols, "x",
-            frame.bgr.rows, " but the camera calibration is ", rig_->camera.width, "x",
-            rig_->camera.height));
+        return absl::InvalidArgumentError(
+            absl::StrCat("image at t=", absl::StrFormat("%.3f", frame.stamp_s), " is ",
+                         frame.bgr.cols, "x", frame.bgr.rows, " but the camera calibration is ",
+                         rig_->camera.width, "x", rig_->camera.height));
       }
     }
     PendingFrame pending;
@@ -125,22 +125,22 @@ class SessionLocalizer::Impl {
     if (options_.pose_correction.enabled) {
       const auto& st = corrector_.stats();
       summary_.pose_correction = absl::StrFormat(
-          "%d scans registered (%d converged, %d rejected), largest correction %.3f m",
-          st.scans, st.registrations_converged, st.registrations_rejected, st.max_correction_m);
+          "%d scans registered (%d converged, %d rejected), largest correction %.3f m", st.scans,
+          st.registrations_converged, st.registrations_rejected, st.max_correction_m);
     }
     if (!rig_) {
       return absl::FailedPreconditionError(
           "no camera calibration: the bags have no CameraInfo and none was configured");
     }
     if (summary_.frames_processed == 0) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "no camera frame could be processed (", summary_.frames_received,
-          " received; each needs odometry poses and LiDAR scans around its time)"));
+      return absl::FailedPreconditionError(
+          absl::StrCat("no camera frame could be processed (", summary_.frames_received,
+                       " received; each needs odometry poses and LiDAR scans around its time)"));
     }
     std::vector<tracking::Track> tracks = tracker_.Finish();
     summary_.tracks = static_cast<int64_t>(tracks.size());
-    AssemblyInput input{rig_->camera, tracker_.views(), std::move(tracks), map_.Points(),
-                        layout_, first_pose_xy_};
+    AssemblyInput input{rig_->camera,  tracker_.views(), std::move(tracks),
+                        map_.Points(), layout_,          first_pose_xy_};
     return AssembleFruits(options_, std::move(input), std::move(summary_), stage);
   }
 
@@ -151,7 +151,8 @@ class SessionLocalizer::Impl {
       if (!f.labels) {
         p.set_value(absl::FailedPreconditionError("no mask for this frame"));
       } else {
-        p.set_value(segmentation::InstancesFromLabels(*f.labels, options_.segmentation.min_area_px));
+        p.set_value(
+            segmentation::InstancesFromLabels(*f.labels, options_.segmentation.min_area_px));
       }
       return p.get_future().share();
     }
@@ -164,13 +165,15 @@ class SessionLocalizer::Impl {
       p.set_value(seg->Segment(bgr));
       return p.get_future().share();
     }
-    return std::async(std::launch::async, [seg, bgr, mu, serial]() -> absl::StatusOr<Instances> {
-             if (serial) {
-               std::lock_guard<std::mutex> lock(*mu);
-               return seg->Segment(bgr);
-             }
-             return seg->Segment(bgr);
-           }).share();
+    return std::async(std::launch::async,
+                      [seg, bgr, mu, serial]() -> absl::StatusOr<Instances> {
+                        if (serial) {
+                          std::lock_guard<std::mutex> lock(*mu);
+                          return seg->Segment(bgr);
+                        }
+                        return seg->Segment(bgr);
+                      })
+        .share();
   }
 
   // Moves scans into the window once poses cover them, and processes frames whose LiDAR window
@@ -252,8 +255,8 @@ class SessionLocalizer::Impl {
     fusion::PointCloud out;
     const geometry::Pose pose = trajectory_.AtClamped(stamp);
     const Eigen::Vector3f c = pose.translation().cast<float>();
-    const float r2 = static_cast<float>(options_.pipeline.map_max_range_m *
-                                        options_.pipeline.map_max_range_m);
+    const float r2 =
+        static_cast<float>(options_.pipeline.map_max_range_m * options_.pipeline.map_max_range_m);
     for (size_t i = 0; i < points.size; ++i) {
       const float dx = points.x[i] - c.x(), dy = points.y[i] - c.y(), dz = points.z[i] - c.z();
       if (dx * dx + dy * dy + dz * dz > r2) continue;
@@ -275,10 +278,10 @@ class SessionLocalizer::Impl {
         ++summary_.frames_skipped["frame without mask"];
         return absl::OkStatus();
       }
-      return absl::Status(instances.status().code(),
-                          absl::StrCat("segmentation of frame ", pf.frame.index, " (t=",
-                                       absl::StrFormat("%.3f", t),
-                                       "): ", instances.status().message()));
+      return absl::Status(
+          instances.status().code(),
+          absl::StrCat("segmentation of frame ", pf.frame.index, " (t=", absl::StrFormat("%.3f", t),
+                       "): ", instances.status().message()));
     }
     if (!trajectory_.Covers(t)) {
       ++summary_.frames_skipped["no pose at image time"];
@@ -294,9 +297,9 @@ class SessionLocalizer::Impl {
       ++summary_.frames_skipped["no LiDAR points around image time"];
       return absl::OkStatus();
     }
-    ORCHARD_ASSIGN_OR_RETURN(std::vector<fusion::Observation> observations,
-                             fusion::FuseFrame(rig_->camera, view, gathered_.view(), *instances,
-                                               options_.fusion));
+    ORCHARD_ASSIGN_OR_RETURN(
+        std::vector<fusion::Observation> observations,
+        fusion::FuseFrame(rig_->camera, view, gathered_.view(), *instances, options_.fusion));
     fuse_s_ += Seconds(t0);
     summary_.detections += static_cast<int64_t>(observations.size());
     for (const fusion::Observation& o : observations) {

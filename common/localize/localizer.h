@@ -68,7 +68,7 @@ struct LocalizeSummary {
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;
   int64_t trunks_detected = 0;
-  std::string tree_source;  // "imported", "detected", "none"
+  std::string tree_source;      // "imported", "detected", "none"
   std::string pose_correction;  // LiDAR pose correction report (empty: disabled)
   std::string refinement_report;
   bool refinement_converged = false;

@@ -28,7 +28,8 @@ absl::Status Assign(const std::string& key, const json& v, const OptionRef& ref)
     if (!v.is_boolean()) return wrong("true or false");
     **b = v.get<bool>();
   } else if (auto* i = std::get_if<int*>(&ref.field)) {
-    if (!v.is_number_integer() && !(v.is_number() && std::floor(v.get<double>()) == v.get<double>())) {
+    if (!v.is_number_integer() &&
+        !(v.is_number() && std::floor(v.get<double>()) == v.get<double>())) {
       return wrong("an integer");
     }
     **i = static_cast<int>(v.get<double>());

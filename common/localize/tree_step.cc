@@ -58,8 +58,8 @@ absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
   for (const Eigen::Vector3d& t : trunks) trunk_centroid += t.head<2>();
   if (!trunks.empty()) trunk_centroid /= static_cast<double>(trunks.size());
   // Frames of two sessions differ by metres: start from the centroids on top of each other.
-  const Eigen::Vector2d base =
-      trunks.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero()) : Eigen::Vector2d(trunk_centroid - pivot);
+  const Eigen::Vector2d base = trunks.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero())
+                                              : Eigen::Vector2d(trunk_centroid - pivot);
   const Eigen::Vector2d along = trees::AlongRowDirection(positions);
   const double spacing = MedianSpacing(layout);
   std::optional<trees::LayoutAlignment> best;
@@ -103,18 +103,19 @@ absl::StatusOr<TreeStepResult> AssignFruitTrees(const LocalizeOptions& options,
     if (!layout.trees.empty()) {
       absl::StatusOr<trees::LayoutAlignment> aligned =
           AlignMultiStart(layout.trees, trunks, options.trees.align, options.trees.max_shift_trees);
-      if (aligned.ok() && aligned->matches >= std::min<int>(options.trees.align.min_matches,
-                                                            static_cast<int>(layout.trees.size()))) {
+      if (aligned.ok() &&
+          aligned->matches >= std::min<int>(options.trees.align.min_matches,
+                                            static_cast<int>(layout.trees.size()))) {
         used = aligned->aligned;
         r.source = "imported+aligned";
         r.warnings.push_back(absl::StrFormat(
             "imported layout aligned to %d of %d detected trunks (rms %.2f m, yaw %.1f deg)",
             aligned->matches, trunks.size(), aligned->rms_m, aligned->yaw * 180.0 / M_PI));
       } else {
-        r.warnings.push_back(absl::StrCat(
-            "the imported tree layout could not be aligned to this session's trunks (",
-            aligned.ok() ? "too few matches" : std::string(aligned.status().message()),
-            "); detected trunks are used"));
+        r.warnings.push_back(
+            absl::StrCat("the imported tree layout could not be aligned to this session's trunks (",
+                         aligned.ok() ? "too few matches" : std::string(aligned.status().message()),
+                         "); detected trunks are used"));
       }
     }
     if (used.empty() && !trunks.empty()) {

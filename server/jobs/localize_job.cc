@@ -2,18 +2,18 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_replace.h"
 #include "common/base/status_macros.h"
+#include "localize/localizer.h"
+#include "localize/options_table.h"
 #include "nlohmann/json.hpp"
-#include "spdlog/spdlog.h"
 #include "server/bag/bag_assessment.h"
 #include "server/bag/bag_summary.h"
 #include "server/bag/frame_source.h"
-#include "localize/localizer.h"
-#include "localize/options_table.h"
 #include "server/jobs/async_sink.h"
 #include "server/jobs/localize_sink.h"
-#include "absl/strings/str_format.h"
+#include "spdlog/spdlog.h"
 
 namespace orchard::jobs {
 namespace {
@@ -76,8 +76,7 @@ absl::StatusOr<localize::TreeLayout> LoadLayout(store::Store& st, const store::S
       ++latlon_only;
       continue;
     }
-    layout.trees.push_back(
-        {t.name, t.row, Eigen::Vector3d(*t.x, *t.y, t.z.value_or(0.0))});
+    layout.trees.push_back({t.name, t.row, Eigen::Vector3d(*t.x, *t.y, t.z.value_or(0.0))});
   }
   if (latlon_only > 0) {
     warnings->push_back(absl::StrCat(latlon_only,
@@ -123,14 +122,10 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
 }
 
 nlohmann::json StreamJson(const bag::StreamStats& s) {
-  return {{"bags", s.bags},
-          {"message_bytes", s.message_bytes},
-          {"scans", s.scans},
-          {"points", s.points},
-          {"frames", s.frames},
-          {"frames_with_masks", s.frames_with_labels},
-          {"poses", s.poses},
-          {"skipped", s.skipped},
+  return {{"bags", s.bags},        {"message_bytes", s.message_bytes},
+          {"scans", s.scans},      {"points", s.points},
+          {"frames", s.frames},    {"frames_with_masks", s.frames_with_labels},
+          {"poses", s.poses},      {"skipped", s.skipped},
           {"warnings", s.warnings}};
 }
 
@@ -138,8 +133,7 @@ store::LocalizeResult ToStoreResult(const localize::LocalizeResult& r) {
   store::LocalizeResult out;
   for (const localize::LocalizedTree& t : r.trees) {
     if (!t.detected) continue;
-    out.detected_trees.push_back(
-        {t.id, t.row, t.position.x(), t.position.y(), t.position.z()});
+    out.detected_trees.push_back({t.id, t.row, t.position.x(), t.position.y(), t.position.z()});
   }
   for (const localize::LocalizedFruit& f : r.fruits) {
     store::FruitRecord rec;
@@ -153,8 +147,8 @@ store::LocalizeResult ToStoreResult(const localize::LocalizeResult& r) {
     rec.tree = f.tree;
     rec.observation_count = static_cast<int32_t>(f.observations.size());
     for (const localize::FruitObservationSummary& o : f.observations) {
-      rec.observations.push_back({o.frame, o.stamp_s, o.box_x0, o.box_y0, o.box_x1, o.box_y1,
-                                  o.u, o.v});
+      rec.observations.push_back(
+          {o.frame, o.stamp_s, o.box_x0, o.box_y0, o.box_x1, o.box_y1, o.u, o.v});
     }
     out.fruits.push_back(std::move(rec));
   }
@@ -164,7 +158,7 @@ store::LocalizeResult ToStoreResult(const localize::LocalizeResult& r) {
 }  // namespace
 
 absl::StatusOr<localize::LocalizeOptions> JobOptions(const store::JobRecord& job,
-                                                    bool masks_available) {
+                                                     bool masks_available) {
   localize::LocalizeOptions options;
   nlohmann::json params = nlohmann::json::object();
   if (!job.params_json.empty()) {
@@ -227,7 +221,8 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   LocalizeSink sink(localizer.get(), config.calibration, on_frame);
   bag::StreamOptions stream_options;
   stream_options.require_masks = options.segmentation.backend == "masks";
-  if (config.calibration) stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
+  if (config.calibration)
+    stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
   bag::StreamStats stats;
   // Decoding on this thread, the pipeline on the sink's: the two overlap.
   AsyncSink async(&sink, 32);
@@ -281,8 +276,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   summary["stage_seconds"] = stages;
   summary["parameters"] = localize::OptionsToJson(options);
   result.job_result_json = summary.dump();
-  spdlog::info("job J{} session S{}: {}", ctx.job().id, session_id,
-               located.summary.BriefReport());
+  spdlog::info("job J{} session S{}: {}", ctx.job().id, session_id, located.summary.BriefReport());
   return ctx.store()->StoreLocalizeResult(result);
 }
 

@@ -20,7 +20,7 @@ struct LocalizeJobConfig {
 // The job's options: defaults, the segmentation backend chosen by what the bags carry (their
 // masks, else the built-in segmenter), then the job's parameters (params_json) by key.
 absl::StatusOr<localize::LocalizeOptions> JobOptions(const store::JobRecord& job,
-                                                    bool masks_available);
+                                                     bool masks_available);
 
 // The session job (METHOD.md section B): streams the session's bags through the 3D
 // localization and stores fruits, observations, sizes, trees, parameters and stage timings in

@@ -84,8 +84,8 @@ absl::Status LocalizeSink::ResolveRig(double stamp_s) {
   }
   if (auto p = Lookup(frames_.body, frames_.camera)) {
     rig.body_from_camera = *p;
-    sources.push_back(absl::StrCat("extrinsic from /tf_static (", frames_.body, " -> ",
-                                   frames_.camera, ")"));
+    sources.push_back(
+        absl::StrCat("extrinsic from /tf_static (", frames_.body, " -> ", frames_.camera, ")"));
     if (fallback_ && (fallback_->body_from_camera.translation() - p->translation()).norm() > 0.05) {
       warnings_.push_back(
           "the calibration file's LiDAR-camera extrinsic differs from /tf_static by more than "

@@ -19,7 +19,8 @@ absl::Status DeleteSessionResults(SqliteDb& db, int64_t session_id) {
 }
 
 absl::StatusOr<int64_t> OrchardOfSession(SqliteDb& db, int64_t session_id) {
-  ORCHARD_ASSIGN_OR_RETURN(Statement st, db.Prepare("SELECT orchard_id FROM sessions WHERE id = ?"));
+  ORCHARD_ASSIGN_OR_RETURN(Statement st,
+                           db.Prepare("SELECT orchard_id FROM sessions WHERE id = ?"));
   st.Bind(1, session_id);
   ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
   if (!row) return absl::NotFoundError(absl::StrCat("session S", session_id, " not found"));
@@ -41,8 +42,7 @@ absl::StatusOr<int64_t> EnsureRow(SqliteDb& db, int64_t orchard_id, const std::s
 }
 
 // Tree name -> id for the orchard, after adding the detected trees that are new.
-absl::StatusOr<std::map<std::string, int64_t>> ResolveTrees(SqliteDb& db,
-                                                           const LocalizeResult& r) {
+absl::StatusOr<std::map<std::string, int64_t>> ResolveTrees(SqliteDb& db, const LocalizeResult& r) {
   ORCHARD_ASSIGN_OR_RETURN(int64_t orchard_id, OrchardOfSession(db, r.session_id));
   ORCHARD_ASSIGN_OR_RETURN(
       Statement ins, db.Prepare("INSERT OR IGNORE INTO trees (orchard_id, row_id, name, x, y, z, "
@@ -264,7 +264,8 @@ absl::StatusOr<std::vector<CountRecord>> SqliteStore::CountFruits(int64_t orchar
     }
     std::string sql = absl::StrCat(
         "SELECT s.id, s.date, ", row_expr, ", ", tree_expr,
-        ", COUNT(f.id), COALESCE(AVG(f.diameter_m), 0), COUNT(f.diameter_m) FROM sessions s LEFT JOIN fruits f ON f.session_id = s.id LEFT JOIN "
+        ", COUNT(f.id), COALESCE(AVG(f.diameter_m), 0), COUNT(f.diameter_m) FROM sessions s LEFT "
+        "JOIN fruits f ON f.session_id = s.id LEFT JOIN "
         "trees t ON t.id = f.tree_id LEFT JOIN orchard_rows r ON r.id = t.row_id "
         "WHERE s.orchard_id = ?",
         session_id ? " AND s.id = ?" : "", " GROUP BY ", group, " ORDER BY s.date, s.id, 3, 4");

@@ -64,10 +64,9 @@ TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
   const CliResult exp = RunCliAgainst(
       *server_, {"export", "--orchard", "tiny", "--format", "json", "--out", exported});
   ASSERT_EQ(exp.exit_code, 0) << Describe(exp);
-  const CliResult eval =
-      RunProgram({ORCHARD_CLI_PATH, "--json", "eval", "--truth", out + "/ground_truth.json",
-                  "--export", exported},
-                 {}, std::chrono::seconds(120));
+  const CliResult eval = RunProgram({ORCHARD_CLI_PATH, "--json", "eval", "--truth",
+                                     out + "/ground_truth.json", "--export", exported},
+                                    {}, std::chrono::seconds(120));
   ASSERT_EQ(eval.exit_code, 0) << Describe(eval);
   const json report = json::parse(eval.out);
   ASSERT_EQ(report["sessions"].size(), 2u);

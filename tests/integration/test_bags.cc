@@ -91,8 +91,8 @@ sensor_msgs::CameraInfo MakeCameraInfo(const TestBagOptions& o, const ros::Time&
 }
 
 geometry_msgs::TransformStamped Transform(const ros::Time& stamp, const std::string& parent,
-                                         const std::string& child, double qx, double qy,
-                                         double qz, double qw) {
+                                          const std::string& child, double qx, double qy, double qz,
+                                          double qw) {
   geometry_msgs::TransformStamped t;
   t.header.stamp = stamp;
   t.header.frame_id = parent;
