@@ -3,6 +3,7 @@ add_library(orchard_fusion
   point_window.cc
   pose_corrector.cc
   projection.cc
+  scan_crop.cc
   trajectory.cc
   voxel_map.cc)
 target_include_directories(orchard_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -13,6 +13,7 @@
 #include "fusion/fuse_frame.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
+#include "fusion/scan_crop.h"
 #include "fusion/trajectory.h"
 #include "fusion/voxel_map.h"
 #include "localize/fruit_assembly.h"
@@ -27,22 +28,6 @@ using Instances = std::vector<segmentation::Instance>;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-// Drops returns beyond `range` (and at the origin) before they are deskewed and stored.
-void CropRange(fusion::LidarScan* scan, double range) {
-  const float r2 = static_cast<float>(range * range);
-  size_t kept = 0;
-  const bool timed = scan->time_offset_s.size() == scan->points.size();
-  for (size_t i = 0; i < scan->points.size(); ++i) {
-    const float d2 = scan->points[i].squaredNorm();
-    if (d2 > r2 || d2 < 1e-6f) continue;
-    scan->points[kept] = scan->points[i];
-    if (timed) scan->time_offset_s[kept] = scan->time_offset_s[i];
-    ++kept;
-  }
-  scan->points.resize(kept);
-  if (timed) scan->time_offset_s.resize(kept);
 }
 
 struct PendingFrame {
@@ -80,7 +65,7 @@ class SessionLocalizer::Impl {
 
   absl::Status AddScan(fusion::LidarScan scan) {
     ++summary_.scans_received;
-    CropRange(&scan, options_.pipeline.max_point_range_m);
+    fusion::CropRange(&scan, options_.pipeline.max_point_range_m);
     pending_scans_.push_back(std::move(scan));
     return Advance(false);
   }

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "fusion/point_window.h"
+#include "fusion/scan_crop.h"
 #include "fusion/trajectory.h"
 #include "fusion/voxel_map.h"
 #include "server/bag/frame_source.h"
@@ -43,21 +44,6 @@ using orchard::trees::TrunkOptions;
 constexpr double kWindowRangeM = 8.0;  // LocalizeOptions::pipeline.max_point_range_m
 constexpr double kMapRangeM = 6.0;     // LocalizeOptions::pipeline.map_max_range_m
 constexpr double kMapVoxelM = 0.05;    // LocalizeOptions::pipeline.map_voxel_m
-
-void CropRange(orchard::fusion::LidarScan* scan, double range) {
-  const float r2 = static_cast<float>(range * range);
-  size_t kept = 0;
-  const bool timed = scan->time_offset_s.size() == scan->points.size();
-  for (size_t i = 0; i < scan->points.size(); ++i) {
-    const float d2 = scan->points[i].squaredNorm();
-    if (d2 > r2 || d2 < 1e-6f) continue;
-    scan->points[kept] = scan->points[i];
-    if (timed) scan->time_offset_s[kept] = scan->time_offset_s[i];
-    ++kept;
-  }
-  scan->points.resize(kept);
-  if (timed) scan->time_offset_s.resize(kept);
-}
 
 // Poses and scans into the map, as SessionLocalizer::Impl::Advance does (without frames: the
 // window is emptied behind each added scan).
@@ -80,7 +66,7 @@ class MapSink : public orchard::bag::SensorSink {
     return Advance(false);
   }
   absl::Status OnScan(orchard::fusion::LidarScan scan) override {
-    CropRange(&scan, kWindowRangeM);
+    orchard::fusion::CropRange(&scan, kWindowRangeM);
     pending_.push_back(std::move(scan));
     return Advance(false);
   }

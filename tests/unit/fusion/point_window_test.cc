@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fusion/scan_crop.h"
 #include "geometry/pose_interpolation.h"
 
 namespace orchard::fusion {
@@ -160,7 +161,7 @@ TEST(PointWindowTest, GatherReturnsExactlyTheWindow) {
   };
   expect_window(kBase + 2.003, 0.75);
   expect_window(kBase + 2.0071, 0.75);
-  expect_window(kBase + 0.203, 0.75);                           // clipped by the first scan
+  expect_window(kBase + 0.203, 0.75);                          // clipped by the first scan
   expect_window(kBase + 9.0, 0.75);                            // nothing
   ASSERT_EQ(window.Gather(kBase + 2.003, 0.75).size(), 150u);  // 1.26 .. 2.75
 
@@ -188,6 +189,23 @@ TEST(PointWindowTest, StreamingMemoryIsBoundedByTheWindow) {
   }
   EXPECT_LE(most_scans, 17u);
   EXPECT_LE(trajectory.size(), 18u);
+}
+
+}  // namespace
+}  // namespace orchard::fusion
+
+namespace orchard::fusion {
+namespace {
+
+TEST(ScanCropTest, DropsFarAndZeroReturnsKeepingTimesAligned) {
+  LidarScan scan;
+  scan.points = {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 9, 0),
+                 Eigen::Vector3f(0, 0, 2)};
+  scan.time_offset_s = {0.01f, 0.02f, 0.03f, 0.04f};
+  CropRange(&scan, 8.0);
+  ASSERT_EQ(scan.points.size(), 2u);
+  EXPECT_EQ(scan.points[1], Eigen::Vector3f(0, 0, 2));
+  EXPECT_EQ(scan.time_offset_s, (std::vector<float>{0.01f, 0.04f}));
 }
 
 }  // namespace
