@@ -12,6 +12,14 @@ target_link_libraries(orchard_cli_input PUBLIC absl::status absl::statusor absl:
   nlohmann_json::nlohmann_json)
 orchard_warnings(orchard_cli_input)
 
+# The readers of `orchard eval`'s inputs (ground_truth.json, export.json); also used by the
+# benchmark tools that score against the simulator's truth.
+add_library(orchard_eval_input STATIC eval_input_json.cc)
+target_include_directories(orchard_eval_input PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(orchard_eval_input PUBLIC orchard_metrics absl::status absl::statusor
+  absl::strings nlohmann_json::nlohmann_json)
+orchard_warnings(orchard_eval_input)
+
 # Streamed SHA-256 of a file (also used by the integration tests).
 add_library(orchard_sha256 STATIC sha256_file.cc)
 target_include_directories(orchard_sha256 PUBLIC ${PROJECT_SOURCE_DIR})
@@ -24,7 +32,6 @@ add_executable(orchard
   cli_error.cc
   client_context.cc
   date.cc
-  eval_input_json.cc
   eval_report_format.cc
   export_format.cc
   job_format.cc
@@ -45,7 +52,7 @@ add_executable(orchard
   upload_command.cc)
 target_include_directories(orchard PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(orchard PRIVATE
-  orchard_sha256 orchard_cli_input orchard_proto orchard_bag orchard_metrics orchard_segmentation
+  orchard_sha256 orchard_cli_input orchard_eval_input orchard_proto orchard_bag orchard_metrics orchard_segmentation
   gRPC::grpc++ protobuf::libprotobuf nlohmann_json::nlohmann_json CLI11::CLI11)
 orchard_warnings(orchard)
 

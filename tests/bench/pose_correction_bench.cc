@@ -18,9 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +28,7 @@
 #include "fusion/trajectory.h"
 #include "fusion/voxel_map.h"
 #include "server/bag/frame_source.h"
+#include "tests/bench/truth_trees.h"
 #include "trees/trunk_detection.h"
 
 namespace {
@@ -319,25 +318,14 @@ int main(int argc, char** argv) {
   PrintAgreement("corrected", Compare(cor1, cor2), cor1.size(), cor2.size());
 
   if (truth_path.empty()) return 0;
-  std::ifstream in(truth_path);
-  const nlohmann::json truth = nlohmann::json::parse(in, nullptr, false);
-  if (truth.is_discarded() || !truth.contains("sessions") ||
-      session >= static_cast<int>(truth["sessions"].size())) {
-    std::fprintf(stderr, "cannot read session %d of %s\n", session, truth_path.c_str());
+  absl::StatusOr<std::vector<orchard::metrics::TruthTree>> truth_trees =
+      orchard::bench::TruthTreesInOdom(truth_path, session);
+  if (!truth_trees.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(truth_trees.status().message()).c_str());
     return 1;
   }
-  Eigen::Matrix4d world_from_odom;
-  const nlohmann::json& m = truth["sessions"][session]["world_from_odom"];
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) world_from_odom(r, c) = m[r][c].get<double>();
-  }
-  const Eigen::Matrix4d odom_from_world = world_from_odom.inverse();
   std::vector<Eigen::Vector2d> trees;
-  for (const nlohmann::json& t : truth["trees"]) {
-    const Eigen::Vector4d w(t["position"][0].get<double>(), t["position"][1].get<double>(),
-                            t["position"][2].get<double>(), 1.0);
-    trees.push_back((odom_from_world * w).head<2>());
-  }
+  for (const orchard::metrics::TruthTree& t : *truth_trees) trees.push_back(t.position.head<2>());
   std::printf("trunks against the true trees (detected minus truth; posts are not trees):\n");
   auto score = [&](const char* what, const std::vector<Eigen::Vector2d>& detected) {
     // Nearest true tree within 0.3 m: posts stand 0.5 m from trees, so they do not match.
