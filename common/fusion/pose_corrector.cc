@@ -73,6 +73,9 @@ absl::Status PoseCorrectorOptions::Validate() const {
                                 {"deskew_step_s", deskew_step_s}}) {
     if (absl::Status s = positive(name, v); !s.ok()) return s;
   }
+  if (!(prior_translation_m >= 0.0) || !(prior_rotation_rad >= 0.0)) {
+    return absl::InvalidArgumentError("prior_translation_m and prior_rotation_rad must be >= 0");
+  }
   if (!(min_range_m >= 0.0) || min_range_m >= max_range_m) {
     return absl::InvalidArgumentError(
         absl::StrCat("min_range_m must be in [0, max_range_m), got ", min_range_m));
@@ -294,6 +297,15 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
         static_cast<float>(options_.max_correspondence_m * options_.max_correspondence_m);
     const float inv_kernel2 =
         static_cast<float>(1.0 / (options_.kernel_sigma * options_.kernel_sigma));
+    Vector6d prior_information = Vector6d::Zero();
+    if (options_.prior_rotation_rad > 0.0) {
+      prior_information.head<3>().setConstant(
+          1.0 / (options_.prior_rotation_rad * options_.prior_rotation_rad));
+    }
+    if (options_.prior_translation_m > 0.0) {
+      prior_information.tail<3>().setConstant(
+          1.0 / (options_.prior_translation_m * options_.prior_translation_m));
+    }
     for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
       const Eigen::Matrix3f rotation = delta.linear().cast<float>();
       const Eigen::Vector3f translation = delta.translation().cast<float>();
@@ -342,6 +354,15 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
       // A little damping keeps degenerate directions (a long row seen from one side) at the
       // initial guess.
       h_total.diagonal().array() += 1e-6 * h_total.diagonal().maxCoeff() + 1e-9;
+      if (prior_information.any()) {
+        // Residual of the prior: the step so far, [rotation vector, translation].
+        Vector6d step;
+        step.head<3>() =
+            Eigen::AngleAxisd(delta.linear()).angle() * Eigen::AngleAxisd(delta.linear()).axis();
+        step.tail<3>() = delta.translation();
+        h_total.diagonal() += prior_information;
+        g_total += prior_information.cwiseProduct(step);
+      }
       const Vector6d xi = -h_total.ldlt().solve(g_total);
       if (!xi.allFinite()) break;
       delta = ExpSe3(xi) * delta;

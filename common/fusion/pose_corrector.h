@@ -68,6 +68,13 @@ struct PoseCorrectorOptions {
   // every prune_every_scans scans (a row of up to 60 m and its two sides stay).
   double map_keep_radius_m = 80.0;
   int prune_every_scans = 50;
+  // Odometry prior (ours): each scan's registration step from the odometry-predicted pose is
+  // penalised with these standard deviations per scan (0: no prior). Odometry drifts little
+  // between two scans, so the prior holds the along-row direction, which trunks and posts
+  // constrain only weakly, where a biased registration would otherwise walk off along a long
+  // row; a return pass that disagrees with the map still pulls the correction over a few scans.
+  double prior_translation_m = 0.0;
+  double prior_rotation_rad = 0.0;
   // Deskew: one pose per step of point time.
   double deskew_step_s = 0.001;
 

@@ -1,6 +1,8 @@
 #include "localize/fruit_assembly.h"
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "common/base/status_macros.h"
@@ -39,6 +41,18 @@ class StageTimer {
   Clock::time_point start_;
 };
 
+// Median frame rate of the processed frames; 0 when fewer than two.
+double FrameRateHz(const std::vector<fusion::CameraView>& views) {
+  std::vector<double> dt;
+  for (size_t i = 1; i < views.size(); ++i) {
+    const double d = views[i].stamp_s - views[i - 1].stamp_s;
+    if (d > 0.0) dt.push_back(d);
+  }
+  if (dt.empty()) return 0.0;
+  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+  return 1.0 / dt[dt.size() / 2];
+}
+
 FruitObservationSummary Summarize(const fusion::Observation& o) {
   FruitObservationSummary s;
   s.frame = o.frame;
@@ -70,8 +84,9 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   };
   auto count = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("count", 0.3));
-    ORCHARD_ASSIGN_OR_RETURN(tracking::CountSplit split,
-                             tracking::ApplyCountRule(std::move(tracks), options.count));
+    ORCHARD_ASSIGN_OR_RETURN(
+        tracking::CountSplit split,
+        tracking::ApplyCountRule(std::move(tracks), options.count, FrameRateHz(input.views)));
     summary.tracks_dropped_by_count_rule += static_cast<int64_t>(split.dropped.size());
     tracks = std::move(split.counted);
     return absl::OkStatus();

@@ -60,10 +60,24 @@ struct LocalizeOptions {
   segmentation::SegmenterOptions segmentation;
   fusion::PointWindowOptions window;
   // (ours) Scan-to-map registration that removes odometry drift (both sides of a row agree).
-  fusion::PoseCorrectorOptions pose_correction;
+  // With an odometry prior of 2 mm / 0.5 mrad per scan: without it the correction walked ~1 m
+  // along a 40 m row (tuning seed row 404) and the two passes disagreed (count +37.7 % ->
+  // +16.8 %); on row 101 it halved the position median (1.6 -> 0.8 cm).
+  fusion::PoseCorrectorOptions pose_correction = [] {
+    fusion::PoseCorrectorOptions p;
+    p.prior_translation_m = 0.002;
+    p.prior_rotation_rad = 0.0005;
+    return p;
+  }();
   fusion::FusionOptions fusion;
   tracking::TrackerOptions tracking;
-  tracking::CountRuleOptions count;
+  // The count rule as METHOD.md states it at the simulator's 5 Hz camera; at faster cameras the
+  // run scales (10 Hz: > 6 frames), so the rule asks for the same 0.6 s in view.
+  tracking::CountRuleOptions count = [] {
+    tracking::CountRuleOptions c;
+    c.reference_rate_hz = 5.0;
+    return c;
+  }();
   refinement::RefineOptions refinement;
   // Re-identification gates: METHOD.md's (ours) values are 0.10 m and IoU 0.3. With tracks of
   // both sides of a row (front caps ~4/3 r apart) they left a third of the duplicates unmerged

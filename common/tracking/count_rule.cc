@@ -1,5 +1,6 @@
 #include "tracking/count_rule.h"
 
+#include <cmath>
 #include <utility>
 
 #include "base/status_macros.h"
@@ -10,20 +11,34 @@ absl::Status CountRuleOptions::Validate() const {
   if (min_consecutive_frames < 0) {
     return absl::InvalidArgumentError("count rule min_consecutive_frames must be >= 0");
   }
+  if (max_gap_frames < 0) {
+    return absl::InvalidArgumentError("count rule max_gap_frames must be >= 0");
+  }
+  if (!(reference_rate_hz >= 0.0)) {
+    return absl::InvalidArgumentError("count rule reference_rate_hz must be >= 0");
+  }
   return absl::OkStatus();
 }
 
-bool PassesCountRule(const Track& track, const CountRuleOptions& options) {
-  return LongestConsecutiveRun(track) > options.min_consecutive_frames;
+int RequiredRun(const CountRuleOptions& options, double frame_rate_hz) {
+  if (options.reference_rate_hz <= 0.0 || !(frame_rate_hz > options.reference_rate_hz)) {
+    return options.min_consecutive_frames;
+  }
+  return static_cast<int>(
+      std::lround(options.min_consecutive_frames * frame_rate_hz / options.reference_rate_hz));
+}
+
+bool PassesCountRule(const Track& track, const CountRuleOptions& options, double frame_rate_hz) {
+  return LongestConsecutiveRun(track, options.max_gap_frames) > RequiredRun(options, frame_rate_hz);
 }
 
 absl::StatusOr<CountSplit> ApplyCountRule(std::vector<Track> tracks,
-                                          const CountRuleOptions& options) {
+                                          const CountRuleOptions& options, double frame_rate_hz) {
   ORCHARD_RETURN_IF_ERROR(options.Validate());
   CountSplit split;
   split.report.tracks_in = static_cast<int64_t>(tracks.size());
   for (Track& track : tracks) {
-    if (PassesCountRule(track, options)) {
+    if (PassesCountRule(track, options, frame_rate_hz)) {
       split.counted.push_back(std::move(track));
     } else {
       split.dropped.push_back(std::move(track));

@@ -2,6 +2,13 @@
 
 // The count rule (METHOD B5): a track counts only if seen in more than
 // `min_consecutive_frames` consecutive frames.
+// Two (ours) extensions, both off at 0:
+// - `max_gap_frames`: a run goes on across up to this many frames without an observation (the
+//   tracker may keep a track alive that long, TrackerOptions::max_missed_frames); the run's
+//   length is the number of frames seen in it.
+// - `reference_rate_hz`: the rule is meant at this camera rate; at a faster camera the required
+//   run grows in proportion, so the rule asks for the same time in view (a 10 Hz camera gives
+//   twice the frames of a 5 Hz one to every track, false ones included).
 
 #include <vector>
 
@@ -14,11 +21,17 @@ namespace orchard::tracking {
 
 struct CountRuleOptions {
   int min_consecutive_frames = 3;  // counted when the longest run is strictly longer
+  int max_gap_frames = 0;
+  double reference_rate_hz = 0.0;
 
   absl::Status Validate() const;
 };
 
-bool PassesCountRule(const Track& track, const CountRuleOptions& options = {});
+// The run a track must exceed at `frame_rate_hz` (<= 0: unknown, no scaling).
+int RequiredRun(const CountRuleOptions& options, double frame_rate_hz);
+
+bool PassesCountRule(const Track& track, const CountRuleOptions& options = {},
+                     double frame_rate_hz = 0.0);
 
 struct CountSplit {
   std::vector<Track> counted;  // input order kept
@@ -27,6 +40,7 @@ struct CountSplit {
 };
 
 absl::StatusOr<CountSplit> ApplyCountRule(std::vector<Track> tracks,
-                                          const CountRuleOptions& options = {});
+                                          const CountRuleOptions& options = {},
+                                          double frame_rate_hz = 0.0);
 
 }  // namespace orchard::tracking

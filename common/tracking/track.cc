@@ -13,12 +13,12 @@ std::vector<int64_t> FrameSet(const Track& track) {
   return frames;
 }
 
-int LongestConsecutiveRun(const Track& track) {
+int LongestConsecutiveRun(const Track& track, int max_gap) {
   const std::vector<int64_t> frames = FrameSet(track);
   int longest = 0;
   int run = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    run = (i > 0 && frames[i] == frames[i - 1] + 1) ? run + 1 : 1;
+    run = (i > 0 && frames[i] - frames[i - 1] <= max_gap + 1) ? run + 1 : 1;
     longest = std::max(longest, run);
   }
   return longest;

@@ -22,8 +22,9 @@ struct Track {
 
 // Sorted frame numbers of the track's observations.
 std::vector<int64_t> FrameSet(const Track& track);
-// The longest run of consecutive frame numbers (f, f+1, ...); 0 for an empty track.
-int LongestConsecutiveRun(const Track& track);
+// The most frames seen in one run of the track: successive seen frames at most `max_gap + 1`
+// apart (0: consecutive frame numbers f, f+1, ...); 0 for an empty track.
+int LongestConsecutiveRun(const Track& track, int max_gap = 0);
 // Mean of the centroids of the observations that have points; nullopt when none has.
 std::optional<Eigen::Vector3d> MeanCentroid(const Track& track);
 int TotalPoints(const Track& track);

@@ -206,6 +206,25 @@ TEST(PoseCorrectorTest, KeepsDriftingOdometryOnTheMap) {
   EXPECT_EQ(streamed.size(), corrected.size());
 }
 
+TEST(PoseCorrectorTest, OdometryPriorLimitsTheStepPerScan) {
+  // A prior of the odometry's own drift per scan still follows the drift.
+  PoseCorrectorOptions options = TestOptions();
+  options.prior_translation_m = 0.002;
+  options.prior_rotation_rad = 0.0005;
+  PoseCorrector with_prior(options);
+  const WalkErrors errors = Walk(&with_prior, WalkDuration());
+  EXPECT_LT(errors.max_corrected_m, 0.05);
+  EXPECT_GT(with_prior.stats().max_correction_m, 0.15);
+  // A prior far tighter than the drift holds the correction near the odometry.
+  options.prior_translation_m = 1e-5;
+  options.prior_rotation_rad = 1e-6;
+  PoseCorrector held(options);
+  const WalkErrors held_errors = Walk(&held, WalkDuration());
+  EXPECT_LT(held.stats().max_step_m, 0.001);
+  EXPECT_LT(held.stats().max_correction_m, 0.05);
+  EXPECT_GT(held_errors.max_corrected_m, 0.2);
+}
+
 TEST(PoseCorrectorTest, DisabledIsOdometry) {
   PoseCorrectorOptions options;
   options.enabled = false;
@@ -272,6 +291,9 @@ TEST(PoseCorrectorOptionsTest, Validate) {
   EXPECT_FALSE(options.Validate().ok());
   options = {};
   options.max_iterations = 0;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.prior_translation_m = -0.001;
   EXPECT_FALSE(options.Validate().ok());
   options = {};
   options.max_iterations = 0;

@@ -38,6 +38,37 @@ TEST(CountRuleTest, MoreThanThreeConsecutiveFrames) {
   EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {4, 6, 8}), options));
 }
 
+TEST(CountRuleTest, GapsWithinTheTrackersReach) {
+  const Track gappy = TrackWithFrames(0, {1, 2, 4, 5, 7, 10, 11});
+  EXPECT_EQ(LongestConsecutiveRun(gappy), 2);
+  EXPECT_EQ(LongestConsecutiveRun(gappy, 1), 5);  // 1 2 _ 4 5 _ 7, then a gap of two
+  EXPECT_EQ(LongestConsecutiveRun(gappy, 2), 7);
+  CountRuleOptions options;
+  EXPECT_FALSE(PassesCountRule(gappy, options));
+  options.max_gap_frames = 1;
+  EXPECT_TRUE(PassesCountRule(gappy, options));
+  options.max_gap_frames = -1;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
+TEST(CountRuleTest, ScalesWithTheFrameRate) {
+  CountRuleOptions options;
+  options.reference_rate_hz = 5.0;
+  EXPECT_EQ(RequiredRun(options, 0.0), 3);  // unknown rate
+  EXPECT_EQ(RequiredRun(options, 5.0), 3);
+  EXPECT_EQ(RequiredRun(options, 4.0), 3);   // never below the rule
+  EXPECT_EQ(RequiredRun(options, 10.0), 6);  // the same 0.6 s
+  EXPECT_EQ(RequiredRun(options, 20.0), 12);
+  const Track five = TrackWithFrames(0, {1, 2, 3, 4, 5});
+  EXPECT_TRUE(PassesCountRule(five, options, 5.0));
+  EXPECT_FALSE(PassesCountRule(five, options, 10.0));
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4, 5, 6, 7}), options, 10.0));
+  options.reference_rate_hz = 0.0;
+  EXPECT_EQ(RequiredRun(options, 10.0), 3);
+  options.reference_rate_hz = -1.0;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(CountRuleTest, SplitKeepsOrderAndReports) {
   std::vector<Track> tracks = {TrackWithFrames(10, {0, 1, 2, 3, 4}), TrackWithFrames(11, {3}),
                                TrackWithFrames(12, {5, 6, 7, 8}), TrackWithFrames(13, {1, 2})};
