@@ -75,9 +75,11 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     ORCHARD_RETURN_IF_ERROR(timer.Begin("reidentify", 0.1));
     if (!options.reid.enabled) return absl::OkStatus();
     const size_t before = tracks.size();
+    tracking::ReidOptions reid_options = options.reid;
+    reid_options.threads = std::max(1, options.pipeline.threads);
     ORCHARD_ASSIGN_OR_RETURN(
         tracking::ReidResult merged,
-        tracking::Reidentify(input.camera, input.views, std::move(tracks), options.reid));
+        tracking::Reidentify(input.camera, input.views, std::move(tracks), reid_options));
     tracks = std::move(merged.tracks);
     summary.tracks_merged_by_reid += static_cast<int64_t>(before - tracks.size());
     return absl::OkStatus();

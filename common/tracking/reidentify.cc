@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <numeric>
 #include <optional>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 
@@ -165,6 +166,7 @@ absl::Status ReidOptions::Validate() const {
   if (!(min_iou >= 0.0 && min_iou < 1.0)) {
     return absl::InvalidArgumentError("re-id min_iou must be in [0, 1)");
   }
+  if (threads < 1) return absl::InvalidArgumentError("re-id threads must be >= 1");
   if (views_per_side < 1) return absl::InvalidArgumentError("re-id views_per_side must be >= 1");
   if (max_points_per_track < 1) {
     return absl::InvalidArgumentError("re-id max_points_per_track must be >= 1");
@@ -224,25 +226,41 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
     int b = 0;
     double iou = 0.0;
   };
-  std::vector<Candidate> candidates;
-  std::vector<std::optional<std::vector<Eigen::Vector3f>>> points(n);
-  auto points_of = [&](int i) -> const std::vector<Eigen::Vector3f>& {
-    if (!points[i]) points[i] = PooledPoints(tracks[i], options.max_points_per_track);
-    return *points[i];
-  };
+  std::vector<std::vector<Eigen::Vector3f>> points(n);
+  for (int i = 0; i < n; ++i) {
+    if (track_positions[i]) points[i] = PooledPoints(tracks[i], options.max_points_per_track);
+  }
+  std::vector<std::pair<int, int>> tested;
   for (const auto& [a, b] : NeighbourPairs(track_positions, options.max_distance_m)) {
     ++report.pairs_within_distance;
     if (!DisjointFrames(frames[a], frames[b])) {
       ++report.pairs_sharing_frames;
       continue;
     }
-    ++report.pairs_tested;
-    const std::optional<double> iou =
-        MeanIoU(camera, views, ChosenFrames(frames[a], frames[b], options.views_per_side),
-                points_of(a), points_of(b), options.footprint);
-    if (!iou || *iou <= options.min_iou) continue;
+    tested.emplace_back(a, b);
+  }
+  report.pairs_tested = static_cast<int64_t>(tested.size());
+  // Condition (1) for every tested pair, split over the threads (each writes its own slots).
+  std::vector<std::optional<double>> ious(tested.size());
+  auto score = [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      const auto [a, b] = tested[k];
+      ious[k] = MeanIoU(camera, views, ChosenFrames(frames[a], frames[b], options.views_per_side),
+                        points[a], points[b], options.footprint);
+    }
+  };
+  const size_t workers = std::min<size_t>(std::max(1, options.threads), tested.size() / 32 + 1);
+  std::vector<std::thread> threads;
+  for (size_t w = 1; w < workers; ++w) {
+    threads.emplace_back(score, tested.size() * w / workers, tested.size() * (w + 1) / workers);
+  }
+  score(0, tested.size() / workers);
+  for (std::thread& t : threads) t.join();
+  std::vector<Candidate> candidates;
+  for (size_t k = 0; k < tested.size(); ++k) {
+    if (!ious[k] || *ious[k] <= options.min_iou) continue;
     ++report.pairs_above_iou;
-    candidates.push_back({a, b, *iou});
+    candidates.push_back({tested[k].first, tested[k].second, *ious[k]});
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& x, const Candidate& y) { return x.iou > y.iou; });

@@ -31,6 +31,8 @@ struct ReidOptions {
   double min_iou = 0.3;  // merge when the mean IoU is strictly above
   bool enabled = true;
   int views_per_side = 2;
+  // Pairs are scored on this many threads (the result does not depend on it).
+  int threads = 1;
   // Each track's pooled observation points are subsampled to at most this many.
   int max_points_per_track = 2000;
   FootprintOptions footprint;

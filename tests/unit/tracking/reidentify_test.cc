@@ -193,6 +193,33 @@ TEST(ReidentifyTest, NeighbourSearchScalesAndFindsEveryPair) {
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(result->report.pairs_within_distance, brute_force);
   EXPECT_EQ(result->report.pairs_tested, brute_force);
+
+  ReidOptions threaded;
+  threaded.threads = 0;
+  EXPECT_FALSE(Reidentify(TestCamera(), views, tracks, threaded).ok());
+}
+
+TEST(ReidentifyTest, ThreadsGiveTheSameMerges) {
+  // 40 fruits 5 cm apart in two staggered lines, each lost in frames 9-11 and re-tracked.
+  std::vector<Sphere> fruits;
+  for (int i = 0; i < 40; ++i) {
+    fruits.push_back({{0.0 + 0.025 * i, i % 2 == 0 ? -0.1 : 0.1, 1.2}, 0.02});
+  }
+  const Session session =
+      TrackSession(fruits, 24, [](int, int frame) { return frame < 9 || frame > 11; });
+  const absl::StatusOr<ReidResult> one = Reidentify(TestCamera(), session.views, session.tracks);
+  ASSERT_TRUE(one.ok());
+  ASSERT_GT(one->report.pairs_tested, 64);
+  ASSERT_GT(one->report.merges, 10);
+  ReidOptions threaded;
+  threaded.threads = 3;
+  const absl::StatusOr<ReidResult> three =
+      Reidentify(TestCamera(), session.views, session.tracks, threaded);
+  ASSERT_TRUE(three.ok());
+  EXPECT_EQ(three->report.pairs_tested, one->report.pairs_tested);
+  EXPECT_EQ(three->report.pairs_above_iou, one->report.pairs_above_iou);
+  EXPECT_EQ(three->report.merged, one->report.merged);
+  EXPECT_EQ(three->tracks.size(), one->tracks.size());
 }
 
 }  // namespace
