@@ -11,6 +11,7 @@
 #include "sizing/size_estimate.h"
 #include "tracking/count_rule.h"
 #include "tracking/reidentify.h"
+#include "tracking/visibility_rule.h"
 
 namespace orchard::localize {
 namespace {
@@ -126,6 +127,13 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
       if (!position) position = tracking::MeanCentroid(track);
       if (!position) {
         ++summary.frames_skipped["fruit tracks without LiDAR points (no position)"];
+        continue;
+      }
+      if (options.pipeline.min_visible_fraction > 0.0 && size.diameter_m &&
+          tracking::WellSeenObservations(track, *size.diameter_m, input.camera.fx,
+                                         options.pipeline.min_visible_fraction) <
+              options.pipeline.min_visible_frames) {
+        ++summary.frames_skipped["fruit tracks never seen well (visibility rule)"];
         continue;
       }
       sizes.push_back(std::move(size));

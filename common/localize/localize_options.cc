@@ -31,6 +31,10 @@ absl::Status PipelineOptions::Validate() const {
   if (position != "center" && position != "centroid") {
     return absl::InvalidArgumentError("position must be \"center\" or \"centroid\"");
   }
+  if (!(min_visible_fraction >= 0.0 && min_visible_fraction <= 1.0)) {
+    return absl::InvalidArgumentError("min_visible_fraction must be in [0, 1]");
+  }
+  if (min_visible_frames < 0) return absl::InvalidArgumentError("min_visible_frames must be >= 0");
   return absl::OkStatus();
 }
 

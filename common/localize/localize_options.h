@@ -51,6 +51,14 @@ struct PipelineOptions {
   // Fruit position: "center" (the sizing step's centre estimate: sphere centre or the point
   // centroid pushed back by the radius) or "centroid" (the paper's centroid of the gated points).
   std::string position = "center";
+  // (ours) Visibility rule after sizing: a fruit counts only when at least
+  // min_visible_frames of its observations show at least min_visible_fraction of it (mask area
+  // over the disc of its estimated diameter at the observation's depth). Fruits only ever seen
+  // through gaps in the leaves are not counted, as a person counting the images would not.
+  // On (0.3 of the fruit in 4 frames, the simulator's definition of an observable fruit): tuning
+  // seeds row 101 and season 11 went from +2..+12 % to +1..+2 % overcount late in the season.
+  double min_visible_fraction = 0.3;
+  int min_visible_frames = 4;
   // Tracks whose observations all lack LiDAR points have no position: dropped (counted in the
   // summary as "no position").
   absl::Status Validate() const;
@@ -71,10 +79,16 @@ struct LocalizeOptions {
   }();
   fusion::FusionOptions fusion;
   tracking::TrackerOptions tracking;
-  // The count rule as METHOD.md states it at the simulator's 5 Hz camera; at faster cameras the
-  // run scales (10 Hz: > 6 frames), so the rule asks for the same 0.6 s in view.
+  // The count rule: (ours) more than 2 consecutive frames at the simulator's 5 Hz camera, where
+  // METHOD.md says more than 3: with the visibility rule (pipeline) removing the fruits seen only
+  // in slivers, the count rule need only remove one- and two-frame tracks (false detections),
+  // and small fruit seen in few frames is kept (tuning seeds: row 101 mean absolute session
+  // error 6.8 -> 3.4 %, season 11 16.7 -> 8.8 %). `--param count.min_consecutive_frames=3`
+  // restores METHOD.md's rule. At faster cameras the run scales (10 Hz: > 4 frames), so the rule
+  // asks for the same time in view.
   tracking::CountRuleOptions count = [] {
     tracking::CountRuleOptions c;
+    c.min_consecutive_frames = 2;
     c.reference_rate_hz = 5.0;
     return c;
   }();

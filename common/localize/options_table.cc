@@ -114,6 +114,8 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.map_every_n_scans", &o.pipeline.map_every_n_scans},
       {"pipeline.count_after_reid", &o.pipeline.count_after_reid},
       {"pipeline.position", &o.pipeline.position},
+      {"pipeline.min_visible_fraction", &o.pipeline.min_visible_fraction},
+      {"pipeline.min_visible_frames", &o.pipeline.min_visible_frames},
   };
 }
 

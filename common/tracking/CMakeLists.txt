@@ -6,7 +6,8 @@ add_library(orchard_tracking
   projected_mask.cc
   reidentify.cc
   track.cc
-  tracking_stats.cc)
+  tracking_stats.cc
+  visibility_rule.cc)
 target_include_directories(orchard_tracking PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(orchard_tracking SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(orchard_tracking PUBLIC

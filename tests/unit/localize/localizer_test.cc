@@ -120,7 +120,10 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["reid.min_iou"], 0.4);
   EXPECT_EQ(back["fusion.window_s"], 1.5);
   EXPECT_EQ(back["tracking.min_iou"], 0.2);
-  EXPECT_EQ(back["count.min_consecutive_frames"], 3);
+  EXPECT_EQ(back["count.min_consecutive_frames"], 2);  // ours; METHOD.md: 3
+  EXPECT_EQ(back["count.reference_rate_hz"], 5.0);
+  EXPECT_EQ(back["pipeline.min_visible_fraction"], 0.3);
+  EXPECT_EQ(back["pose_correction.prior_translation_m"], 0.002);
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
   EXPECT_EQ(back["reid.max_distance_m"], 0.20);
 }

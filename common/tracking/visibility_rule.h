@@ -1,0 +1,14 @@
+#pragma once
+
+// The visibility rule (ours): how many of a track's observations show at least a given share of
+// the fruit: the mask area over the disc of the fruit's diameter at the observation's depth.
+// A fruit seen only through gaps in the leaves (every mask a sliver of it) has none.
+
+#include "tracking/track.h"
+
+namespace orchard::tracking {
+
+// Observations without depth (no LiDAR points) never count.
+int WellSeenObservations(const Track& track, double diameter_m, double fx, double min_fraction);
+
+}  // namespace orchard::tracking
