@@ -84,8 +84,8 @@ struct LocalizeOptions {
   // in slivers, the count rule need only remove one- and two-frame tracks (false detections),
   // and small fruit seen in few frames is kept (tuning seeds: row 101 mean absolute session
   // error 6.8 -> 3.4 %, season 11 16.7 -> 8.8 %). `--param count.min_consecutive_frames=3`
-  // restores METHOD.md's rule. At faster cameras the run scales (10 Hz: > 4 frames), so the rule
-  // asks for the same time in view.
+  // restores METHOD.md's rule. At faster cameras the run scales (10 Hz: > 5 frames), so the rule
+  // asks for the same time in view (10 Hz tuning seed row 403: > 4 frames +11.1 %, > 5 +4.1 %).
   tracking::CountRuleOptions count = [] {
     tracking::CountRuleOptions c;
     c.min_consecutive_frames = 2;

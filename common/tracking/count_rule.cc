@@ -24,8 +24,10 @@ int RequiredRun(const CountRuleOptions& options, double frame_rate_hz) {
   if (options.reference_rate_hz <= 0.0 || !(frame_rate_hz > options.reference_rate_hz)) {
     return options.min_consecutive_frames;
   }
-  return static_cast<int>(
-      std::lround(options.min_consecutive_frames * frame_rate_hz / options.reference_rate_hz));
+  // The frames a passing track is seen in, (min + 1), scale with the rate: the same time in view.
+  const double seen =
+      (options.min_consecutive_frames + 1) * frame_rate_hz / options.reference_rate_hz;
+  return static_cast<int>(std::lround(seen)) - 1;
 }
 
 bool PassesCountRule(const Track& track, const CountRuleOptions& options, double frame_rate_hz) {

@@ -6,9 +6,10 @@
 // - `max_gap_frames`: a run goes on across up to this many frames without an observation (the
 //   tracker may keep a track alive that long, TrackerOptions::max_missed_frames); the run's
 //   length is the number of frames seen in it.
-// - `reference_rate_hz`: the rule is meant at this camera rate; at a faster camera the required
-//   run grows in proportion, so the rule asks for the same time in view (a 10 Hz camera gives
-//   twice the frames of a 5 Hz one to every track, false ones included).
+// - `reference_rate_hz`: the rule is meant at this camera rate; at a faster camera the frames a
+//   passing track is seen in (min_consecutive_frames + 1) grow in proportion, so the rule asks
+//   for the same time in view (a 10 Hz camera gives twice the frames of a 5 Hz one to every
+//   track, false ones included): > 3 at 5 Hz is > 7 at 10 Hz.
 
 #include <vector>
 

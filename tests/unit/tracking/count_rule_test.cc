@@ -57,14 +57,17 @@ TEST(CountRuleTest, ScalesWithTheFrameRate) {
   EXPECT_EQ(RequiredRun(options, 0.0), 3);  // unknown rate
   EXPECT_EQ(RequiredRun(options, 5.0), 3);
   EXPECT_EQ(RequiredRun(options, 4.0), 3);   // never below the rule
-  EXPECT_EQ(RequiredRun(options, 10.0), 6);  // the same 0.6 s
-  EXPECT_EQ(RequiredRun(options, 20.0), 12);
+  EXPECT_EQ(RequiredRun(options, 10.0), 7);  // seen in 8 frames: the same 0.8 s
+  EXPECT_EQ(RequiredRun(options, 20.0), 15);
   const Track five = TrackWithFrames(0, {1, 2, 3, 4, 5});
   EXPECT_TRUE(PassesCountRule(five, options, 5.0));
   EXPECT_FALSE(PassesCountRule(five, options, 10.0));
-  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4, 5, 6, 7}), options, 10.0));
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4, 5, 6, 7}), options, 10.0));
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4, 5, 6, 7, 8}), options, 10.0));
+  options.min_consecutive_frames = 2;
+  EXPECT_EQ(RequiredRun(options, 10.0), 5);
   options.reference_rate_hz = 0.0;
-  EXPECT_EQ(RequiredRun(options, 10.0), 3);
+  EXPECT_EQ(RequiredRun(options, 10.0), 2);  // unscaled
   options.reference_rate_hz = -1.0;
   EXPECT_FALSE(options.Validate().ok());
 }
