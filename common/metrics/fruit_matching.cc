@@ -205,9 +205,15 @@ absl::StatusOr<SessionMatch> MatchSession(const TruthSession& truth,
       absl::StatusOr<Matching> refined =
           AssignWithinGate(refined_positions, truths, options.gate_m);
       if (!refined.ok()) return refined.status();
+      // More matches win; within 1 % of the plain count (a fruit or two at the gate's edge)
+      // the smaller mean distance wins, so one lost edge match cannot keep a start-pose offset.
+      const int slack = std::max(1, chosen.matched / 100);
+      const auto mean = [](const Matching& m) {
+        return m.matched > 0 ? m.summed_distance_m / m.matched : 0.0;
+      };
       const bool better = refined->matched > chosen.matched ||
-                          (refined->matched == chosen.matched &&
-                           refined->summed_distance_m <= chosen.summed_distance_m);
+                          (refined->matched >= chosen.matched - slack &&
+                           mean(*refined) <= mean(chosen));
       if (better) {  // step (d)
         report.refined = true;
         report.correction = *correction;

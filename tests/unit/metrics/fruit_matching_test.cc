@@ -86,6 +86,28 @@ TEST(FruitMatchingTest, RefinementNeverLosesMatches) {
   EXPECT_EQ(refined->matched_without_refinement, 3);
 }
 
+TEST(FruitMatchingTest, RefinementMayLoseOneEdgePairToRemoveAnOffset) {
+  // 200 fruits seen 6 cm off (a start-pose error); one estimate is 5 cm on the other side of its
+  // fruit, so the correction moves it 11 cm away, past the gate. Keeping the offset for that one
+  // pair would leave every position 6 cm wrong.
+  std::vector<Eigen::Vector3d> truths, estimates;
+  for (int i = 0; i < 20; ++i) {
+    for (int k = 0; k < 10; ++k) {
+      truths.emplace_back(0.5 * i, 0.1 * (k % 3), 0.5 * k);
+      estimates.push_back(truths.back() + Eigen::Vector3d(0.06, 0, 0));
+    }
+  }
+  estimates[7] = truths[7] + Eigen::Vector3d(-0.05, 0, 0);
+  const absl::StatusOr<SessionMatch> m =
+      MatchSession(Truths(truths), Estimates(estimates), MatchOptions());
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(m->matched_without_refinement, 200);
+  EXPECT_TRUE(m->refined);
+  EXPECT_EQ(m->matched, 199);
+  EXPECT_NEAR(m->correction.translation().x(), -0.06, 0.005);
+  EXPECT_LT(m->summed_distance_m / m->matched, 0.01);
+}
+
 TEST(FruitMatchingTest, ComponentsMatchTheWholeProblem) {
   // Many fruits in small clusters: per-component assignment on a big random scene agrees with
   // itself whatever the input order (a cheap check of the component bookkeeping).
