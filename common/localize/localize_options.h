@@ -55,8 +55,10 @@ struct PipelineOptions {
   // min_visible_frames of its observations show at least min_visible_fraction of it (mask area
   // over the disc of its estimated diameter at the observation's depth). Fruits only ever seen
   // through gaps in the leaves are not counted, as a person counting the images would not.
-  // On (0.3 of the fruit in 4 frames, the simulator's definition of an observable fruit): tuning
-  // seeds row 101 and season 11 went from +2..+12 % to +1..+2 % overcount late in the season.
+  // On (0.3 of the fruit in 4 frames, the simulator's definition of an observable fruit): on the
+  // tuning seed row 101 the late sessions went from +3.8 / +11.0 % to +1.2 / +2.2 %. Alone it
+  // loses early small fruit on season 11 (mean absolute session error 13.8 -> 16.7 %), which the
+  // shorter count rule below wins back (8.8 %).
   double min_visible_fraction = 0.3;
   int min_visible_frames = 4;
   // Tracks whose observations all lack LiDAR points have no position: dropped (counted in the
@@ -82,10 +84,11 @@ struct LocalizeOptions {
   // The count rule: (ours) more than 2 consecutive frames at the simulator's 5 Hz camera, where
   // METHOD.md says more than 3: with the visibility rule (pipeline) removing the fruits seen only
   // in slivers, the count rule need only remove one- and two-frame tracks (false detections),
-  // and small fruit seen in few frames is kept (tuning seeds: row 101 mean absolute session
-  // error 6.8 -> 3.4 %, season 11 16.7 -> 8.8 %). `--param count.min_consecutive_frames=3`
-  // restores METHOD.md's rule. At faster cameras the run scales (10 Hz: > 5 frames), so the rule
-  // asks for the same time in view (10 Hz tuning seed row 403: > 4 frames +11.1 %, > 5 +4.1 %).
+  // and small fruit seen in few frames is kept (tuning seeds, both with the visibility rule: row
+  // 101 mean absolute session error 4.7 -> 3.4 %, season 11 16.7 -> 8.8 %). `--param
+  // count.min_consecutive_frames=3` restores METHOD.md's rule. At faster cameras the run scales (10
+  // Hz: > 5 frames), so the rule asks for the same time in view (10 Hz tuning seed row 403: > 4
+  // frames +11.1 %, > 5 +4.1 %).
   tracking::CountRuleOptions count = [] {
     tracking::CountRuleOptions c;
     c.min_consecutive_frames = 2;
