@@ -356,9 +356,9 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
       h_total.diagonal().array() += 1e-6 * h_total.diagonal().maxCoeff() + 1e-9;
       if (prior_information.any()) {
         // Residual of the prior: the step so far, [rotation vector, translation].
+        const Eigen::AngleAxisd rotation_step(delta.linear());
         Vector6d step;
-        step.head<3>() =
-            Eigen::AngleAxisd(delta.linear()).angle() * Eigen::AngleAxisd(delta.linear()).axis();
+        step.head<3>() = rotation_step.angle() * rotation_step.axis();
         step.tail<3>() = delta.translation();
         h_total.diagonal() += prior_information;
         g_total += prior_information.cwiseProduct(step);

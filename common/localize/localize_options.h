@@ -55,6 +55,7 @@ struct PipelineOptions {
   // min_visible_frames of its observations show at least min_visible_fraction of it (mask area
   // over the disc of its estimated diameter at the observation's depth). Fruits only ever seen
   // through gaps in the leaves are not counted, as a person counting the images would not.
+  // Fruits without a diameter ("too_sparse") are kept.
   // On (0.3 of the fruit in 4 frames, the simulator's definition of an observable fruit): on the
   // tuning seed row 101 the late sessions went from +3.8 / +11.0 % to +1.2 / +2.2 %. Alone it
   // loses early small fruit on season 11 (mean absolute session error 13.8 -> 16.7 %), which the
