@@ -158,6 +158,9 @@ absl::Status FusionOptions::Validate() const {
     return absl::InvalidArgumentError(
         "depth gating needs depth_gap_m > 0, max_cluster_depth_m > 0, min_cluster_points >= 1");
   }
+  if (!(min_cluster_fraction >= 0.0 && min_cluster_fraction <= 1.0)) {
+    return absl::InvalidArgumentError("depth gating min_cluster_fraction must be in [0, 1]");
+  }
   if (occlusion_cell_px < 1 || !(occlusion_tolerance_m > 0.0)) {
     return absl::InvalidArgumentError(
         "occlusion test needs occlusion_cell_px >= 1 and occlusion_tolerance_m > 0");
@@ -172,12 +175,23 @@ ProjectionOptions FusionOptions::projection() const {
   return p;
 }
 
+size_t RequiredClusterPoints(size_t mask_points, const FusionOptions& options) {
+  size_t required = static_cast<size_t>(options.min_cluster_points);
+  if (options.min_cluster_fraction > 0.0) {
+    const auto share = static_cast<size_t>(
+        std::ceil(options.min_cluster_fraction * static_cast<double>(mask_points)));
+    required = std::min(required, std::max<size_t>(1, share));
+  }
+  return required;
+}
+
 std::vector<int> NearestDepthCluster(const std::vector<float>& depths,
                                      const FusionOptions& options) {
   std::vector<int> order(depths.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return depths[a] < depths[b]; });
 
+  const size_t required = RequiredClusterPoints(depths.size(), options);
   size_t best_begin = 0, best_end = 0;
   size_t largest_begin = 0, largest_end = 0;
   for (size_t begin = 0; begin < order.size();) {
@@ -186,7 +200,7 @@ std::vector<int> NearestDepthCluster(const std::vector<float>& depths,
            depths[order[end]] - depths[order[end - 1]] <= options.depth_gap_m) {
       ++end;
     }
-    if (end - begin >= static_cast<size_t>(options.min_cluster_points)) {
+    if (end - begin >= required) {
       best_begin = begin;
       best_end = end;
       break;

@@ -28,6 +28,9 @@ struct FusionOptions {
   double depth_gap_m = 0.04;
   int min_cluster_points = 3;
   double max_cluster_depth_m = 0.12;
+  // (ours) With few points in the mask (a small fruit), a cluster of at least this share of
+  // them also qualifies: min(min_cluster_points, max(1, ceil(share x points))). 0: off.
+  double min_cluster_fraction = 0.0;
 
   // Optional occlusion test before gating: the mask's points are binned in cells of
   // occlusion_cell_px pixels and a point farther than occlusion_tolerance_m behind the nearest
@@ -42,6 +45,9 @@ struct FusionOptions {
 
 // The indices (into `depths`) kept by the depth gating, ascending by depth. When no cluster has
 // min_cluster_points points, the largest one (the nearest of equals) is kept.
+// The points a cluster needs to be kept for a mask holding `mask_points` (see above).
+size_t RequiredClusterPoints(size_t mask_points, const FusionOptions& options);
+
 std::vector<int> NearestDepthCluster(const std::vector<float>& depths,
                                      const FusionOptions& options);
 

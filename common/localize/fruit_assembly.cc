@@ -11,6 +11,7 @@
 #include "sizing/size_estimate.h"
 #include "tracking/count_rule.h"
 #include "tracking/reidentify.h"
+#include "tracking/sphere_merge.h"
 #include "tracking/visibility_rule.h"
 
 namespace orchard::localize {
@@ -104,6 +105,87 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   return tracks;
 }
 
+std::optional<Eigen::Vector3d> PositionOf(const PipelineOptions& options,
+                                          const tracking::Track& track,
+                                          const sizing::SizeEstimate& size) {
+  std::optional<Eigen::Vector3d> position =
+      options.position == "centroid" ? tracking::MeanCentroid(track) : size.center_map;
+  if (!position) position = tracking::MeanCentroid(track);
+  return position;
+}
+
+// The sphere merge (tracking/sphere_merge.h) on the sized tracks, in place; merged tracks are
+// sized again from all their observations.
+absl::Status MergeOverlappingFruits(const LocalizeOptions& options, const AssemblyInput& input,
+                                    LocalizeSummary& summary,
+                                    std::vector<sizing::SizeEstimate>& sizes,
+                                    std::vector<Eigen::Vector3d>& positions,
+                                    std::vector<tracking::Track>& tracks) {
+  std::vector<std::optional<double>> diameters;
+  for (const sizing::SizeEstimate& size : sizes) diameters.push_back(size.diameter_m);
+  ORCHARD_ASSIGN_OR_RETURN(
+      const tracking::SphereMergeResult merge,
+      tracking::GroupOverlappingFruits(tracks, positions, diameters, options.sphere_merge));
+  if (merge.merges == 0) return absl::OkStatus();
+  std::vector<sizing::SizeEstimate> out_sizes;
+  std::vector<Eigen::Vector3d> out_positions;
+  std::vector<tracking::Track> out_tracks;
+  for (const std::vector<int>& group : merge.groups) {
+    if (group.size() == 1) {
+      out_sizes.push_back(std::move(sizes[group[0]]));
+      out_positions.push_back(positions[group[0]]);
+      out_tracks.push_back(std::move(tracks[group[0]]));
+      continue;
+    }
+    std::vector<tracking::Track> members;
+    for (int i : group) members.push_back(std::move(tracks[i]));
+    tracking::Track merged = tracking::MergeTracks(std::move(members));
+    ORCHARD_ASSIGN_OR_RETURN(
+        sizing::SizeEstimate size,
+        sizing::EstimateSize(merged.observations, input.camera, options.sizing, input.views));
+    std::optional<Eigen::Vector3d> position = PositionOf(options.pipeline, merged, size);
+    out_positions.push_back(position ? *position : positions[group[0]]);
+    out_sizes.push_back(std::move(size));
+    out_tracks.push_back(std::move(merged));
+  }
+  summary.tracks_merged_by_sphere += merge.merges;
+  sizes = std::move(out_sizes);
+  positions = std::move(out_positions);
+  tracks = std::move(out_tracks);
+  return absl::OkStatus();
+}
+
+// The visibility rule (PipelineOptions::min_visible_fraction) on the sized tracks, in place.
+void ApplyVisibilityRule(const PipelineOptions& options, double fx, LocalizeSummary& summary,
+                         std::vector<sizing::SizeEstimate>& sizes,
+                         std::vector<Eigen::Vector3d>& positions,
+                         std::vector<tracking::Track>& tracks) {
+  std::vector<double> diameters;
+  for (const sizing::SizeEstimate& size : sizes) {
+    if (size.diameter_m) diameters.push_back(*size.diameter_m);
+  }
+  const double floor_m =
+      tracking::DiameterFloor(std::move(diameters), options.visible_diameter_floor);
+  size_t out = 0;
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    if (sizes[i].diameter_m &&
+        tracking::WellSeenObservations(tracks[i], std::max(*sizes[i].diameter_m, floor_m), fx,
+                                       options.min_visible_fraction) < options.min_visible_frames) {
+      ++summary.frames_skipped["fruit tracks never seen well (visibility rule)"];
+      continue;
+    }
+    if (out != i) {
+      sizes[out] = std::move(sizes[i]);
+      positions[out] = positions[i];
+      tracks[out] = std::move(tracks[i]);
+    }
+    ++out;
+  }
+  sizes.resize(out);
+  positions.resize(out);
+  tracks.resize(out);
+}
+
 }  // namespace
 
 absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, AssemblyInput input,
@@ -122,23 +204,21 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
       ORCHARD_ASSIGN_OR_RETURN(
           sizing::SizeEstimate size,
           sizing::EstimateSize(track.observations, input.camera, options.sizing, input.views));
-      std::optional<Eigen::Vector3d> position =
-          options.pipeline.position == "centroid" ? tracking::MeanCentroid(track) : size.center_map;
-      if (!position) position = tracking::MeanCentroid(track);
+      std::optional<Eigen::Vector3d> position = PositionOf(options.pipeline, track, size);
       if (!position) {
         ++summary.frames_skipped["fruit tracks without LiDAR points (no position)"];
-        continue;
-      }
-      if (options.pipeline.min_visible_fraction > 0.0 && size.diameter_m &&
-          tracking::WellSeenObservations(track, *size.diameter_m, input.camera.fx,
-                                         options.pipeline.min_visible_fraction) <
-              options.pipeline.min_visible_frames) {
-        ++summary.frames_skipped["fruit tracks never seen well (visibility rule)"];
         continue;
       }
       sizes.push_back(std::move(size));
       positions.push_back(*position);
       kept.push_back(std::move(track));
+    }
+    if (options.pipeline.min_visible_fraction > 0.0) {
+      ApplyVisibilityRule(options.pipeline, input.camera.fx, summary, sizes, positions, kept);
+    }
+    if (options.sphere_merge.max_distance_fraction > 0.0) {
+      ORCHARD_RETURN_IF_ERROR(
+          MergeOverlappingFruits(options, input, summary, sizes, positions, kept));
     }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("refine", 0.6));

@@ -35,6 +35,9 @@ absl::Status PipelineOptions::Validate() const {
     return absl::InvalidArgumentError("min_visible_fraction must be in [0, 1]");
   }
   if (min_visible_frames < 0) return absl::InvalidArgumentError("min_visible_frames must be >= 0");
+  if (!(visible_diameter_floor >= 0.0 && visible_diameter_floor <= 2.0)) {
+    return absl::InvalidArgumentError("visible_diameter_floor must be in [0, 2]");
+  }
   return absl::OkStatus();
 }
 
@@ -51,6 +54,7 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("count", count.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("refinement", refinement.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("reid", reid.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("sphere_merge", sphere_merge.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sizing", sizing.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));

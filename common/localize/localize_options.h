@@ -16,6 +16,7 @@
 #include "tracking/count_rule.h"
 #include "tracking/frame_tracker.h"
 #include "tracking/reidentify.h"
+#include "tracking/sphere_merge.h"
 #include "trees/layout_alignment.h"
 #include "trees/tree_assignment.h"
 #include "trees/tree_layout.h"
@@ -62,6 +63,14 @@ struct PipelineOptions {
   // shorter count rule below wins back (8.8 %).
   double min_visible_fraction = 0.3;
   int min_visible_frames = 4;
+  // (ours) The disc of the visibility rule is at least this fraction of the session's median
+  // sized diameter: a fruit seen only in part is sized small from its part, which would make
+  // its slivers look whole. 0: each fruit's own diameter. On the tuning seed row 101 (08-13) the
+  // fruits counted but not observable were sized at 0.44-0.90 of their true diameter. Tuning
+  // sessions row 101 08-13 / season 11 07-19 / 08-13: 0 gave +4.8 / -7.5 / -1.6 %, 0.8
+  // +1.3 / -7.8 / -2.6 %, 0.9 +0.0 / -9.8 / -3.9 % (it also drops observable fruits that are
+  // sized small).
+  double visible_diameter_floor = 0.8;
   // Tracks whose observations all lack LiDAR points have no position: dropped (counted in the
   // summary as "no position").
   absl::Status Validate() const;
@@ -107,6 +116,9 @@ struct LocalizeOptions {
     r.min_iou = 0.10;
     return r;
   }();
+  // (ours) After sizing and the visibility rule, tracks with disjoint frames whose spheres
+  // overlap (centres nearer than this fraction of the larger diameter) are one fruit.
+  tracking::SphereMergeOptions sphere_merge;
   sizing::SizingOptions sizing;
   TreeOptions trees;
   PipelineOptions pipeline;

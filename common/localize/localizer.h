@@ -63,6 +63,7 @@ struct LocalizeSummary {
   int64_t detections_with_points = 0;
   int64_t tracks = 0;
   int64_t tracks_merged_by_reid = 0;
+  int64_t tracks_merged_by_sphere = 0;
   int64_t tracks_dropped_by_count_rule = 0;
   int64_t fruits = 0;
   int64_t fruits_sized = 0;

@@ -66,6 +66,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"fusion.depth_gap_m", &o.fusion.depth_gap_m},
       {"fusion.min_cluster_points", &o.fusion.min_cluster_points},
       {"fusion.max_cluster_depth_m", &o.fusion.max_cluster_depth_m},
+      {"fusion.min_cluster_fraction", &o.fusion.min_cluster_fraction},
       {"fusion.occlusion_test", &o.fusion.occlusion_test},
       {"fusion.occlusion_cell_px", &o.fusion.occlusion_cell_px},
       {"fusion.occlusion_tolerance_m", &o.fusion.occlusion_tolerance_m},
@@ -73,6 +74,8 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"tracking.max_missed_frames", &o.tracking.max_missed_frames},
       {"tracking.fallback_to_mask_iou", &o.tracking.fallback_to_mask_iou},
       {"tracking.reference_observations", &o.tracking.reference_observations},
+      {"tracking.min_footprint_coverage", &o.tracking.min_footprint_coverage},
+      {"sphere_merge.max_distance_fraction", &o.sphere_merge.max_distance_fraction},
       {"count.min_consecutive_frames", &o.count.min_consecutive_frames},
       {"count.max_gap_frames", &o.count.max_gap_frames},
       {"count.reference_rate_hz", &o.count.reference_rate_hz},
@@ -116,6 +119,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.position", &o.pipeline.position},
       {"pipeline.min_visible_fraction", &o.pipeline.min_visible_fraction},
       {"pipeline.min_visible_frames", &o.pipeline.min_visible_frames},
+      {"pipeline.visible_diameter_floor", &o.pipeline.visible_diameter_floor},
   };
 }
 

@@ -5,6 +5,7 @@ add_library(orchard_tracking
   frame_tracker.cc
   projected_mask.cc
   reidentify.cc
+  sphere_merge.cc
   track.cc
   tracking_stats.cc
   visibility_rule.cc)

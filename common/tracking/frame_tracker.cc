@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -18,8 +19,31 @@ struct Reference {
   int area_px = 0;
 };
 
+const fusion::CameraView* ViewOf(const std::vector<fusion::CameraView>& views, int64_t frame) {
+  const auto it =
+      std::lower_bound(views.begin(), views.end(), frame,
+                       [](const fusion::CameraView& v, int64_t f) { return v.frame < f; });
+  return it != views.end() && it->frame == frame ? &*it : nullptr;
+}
+
+// The observation's mask moved by the pixel motion of its centroid from its own view to `view`.
+Reference MovedMaskOf(const fusion::Observation& o, const fusion::CameraView& own,
+                      const geometry::CameraModel& camera, const fusion::CameraView& view) {
+  const std::optional<Eigen::Vector2d> from =
+      geometry::Project(camera, own.map_from_camera.inverse() * o.centroid_map);
+  const std::optional<Eigen::Vector2d> to =
+      geometry::Project(camera, view.map_from_camera.inverse() * o.centroid_map);
+  if (!from || !to) return {};
+  const Eigen::Vector2d d = *to - *from;
+  cv::Rect box = o.box;
+  box.x += static_cast<int>(std::lround(d.x()));
+  box.y += static_cast<int>(std::lround(d.y()));
+  return {box, o.mask, o.area_px};
+}
+
 Reference ReferenceOf(const Track& track, const geometry::CameraModel& camera,
-                      const fusion::CameraView& view, const TrackerOptions& options) {
+                      const std::vector<fusion::CameraView>& views, const fusion::CameraView& view,
+                      const TrackerOptions& options) {
   std::vector<const fusion::Observation*> with_points;
   for (auto it = track.observations.rbegin(); it != track.observations.rend(); ++it) {
     if (static_cast<int>(with_points.size()) == options.reference_observations) break;
@@ -37,6 +61,14 @@ Reference ReferenceOf(const Track& track, const geometry::CameraModel& camera,
         points.insert(points.end(), o->points_map.begin(), o->points_map.end());
       }
       projected = ProjectFootprint(camera, view.map_from_camera, points, options.footprint);
+    }
+    const fusion::Observation& latest = *with_points.front();
+    if (options.min_footprint_coverage > 0.0 &&
+        projected.area_px < options.min_footprint_coverage * latest.area_px) {
+      if (const fusion::CameraView* own = ViewOf(views, latest.frame)) {
+        Reference moved = MovedMaskOf(latest, *own, camera, view);
+        if (moved.area_px > 0) return moved;
+      }
     }
     reference.box = projected.box;
     reference.mask = std::move(projected.mask);
@@ -70,6 +102,9 @@ absl::Status TrackerOptions::Validate() const {
   }
   if (max_missed_frames < 0) {
     return absl::InvalidArgumentError("tracker max_missed_frames must be >= 0");
+  }
+  if (!(min_footprint_coverage >= 0.0 && min_footprint_coverage <= 1.0)) {
+    return absl::InvalidArgumentError("tracker min_footprint_coverage must be in [0, 1]");
   }
   if (reference_observations < 1) {
     return absl::InvalidArgumentError("tracker reference_observations must be >= 1");
@@ -119,7 +154,7 @@ absl::Status FrameTracker::Step(const geometry::CameraModel& camera, const fusio
   if (n > 0 && m > 0) {
     Eigen::MatrixXd iou = Eigen::MatrixXd::Zero(n, m);
     for (int i = 0; i < n; ++i) {
-      const Reference reference = ReferenceOf(active_[i].track, camera, view, options_);
+      const Reference reference = ReferenceOf(active_[i].track, camera, views_, view, options_);
       if (reference.area_px == 0) continue;
       for (int j = 0; j < m; ++j) {
         const fusion::Observation& o = observations[j];

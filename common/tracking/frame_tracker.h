@@ -28,6 +28,10 @@ struct TrackerOptions {
   // The points of this many most recent observations that have points (map frame, so older
   // ones stay valid) form the projected footprint.
   int reference_observations = 1;
+  // (ours) A footprint covering less than this fraction of the mask its points came from (one
+  // or two LiDAR points on a small fruit project to a dot) is replaced by that mask, moved by the
+  // image motion of its points' centroid. 0: footprints only (METHOD B4).
+  double min_footprint_coverage = 0.0;
   FootprintOptions footprint;
 
   absl::Status Validate() const;

@@ -1,5 +1,7 @@
 #include "tracking/visibility_rule.h"
 
+#include <algorithm>
+
 namespace orchard::tracking {
 
 int WellSeenObservations(const Track& track, double diameter_m, double fx, double min_fraction) {
@@ -11,6 +13,13 @@ int WellSeenObservations(const Track& track, double diameter_m, double fx, doubl
     if (o.area_px >= min_fraction * kPi * radius_px * radius_px) ++count;
   }
   return count;
+}
+
+double DiameterFloor(std::vector<double> diameters_m, double fraction) {
+  if (diameters_m.empty()) return 0.0;
+  const auto middle = diameters_m.begin() + diameters_m.size() / 2;
+  std::nth_element(diameters_m.begin(), middle, diameters_m.end());
+  return fraction * *middle;
 }
 
 }  // namespace orchard::tracking

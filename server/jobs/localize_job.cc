@@ -107,6 +107,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tracks", s.tracks},
           {"tracks_merged_by_reid", s.tracks_merged_by_reid},
           {"tracks_dropped_by_count_rule", s.tracks_dropped_by_count_rule},
+          {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"fruits", s.fruits},
           {"fruits_sized", s.fruits_sized},
           {"fruits_with_tree", s.fruits_with_tree},

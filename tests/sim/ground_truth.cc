@@ -69,6 +69,7 @@ std::string GroundTruthJson(const std::string& scenario, uint64_t seed, const Si
              ", \"diameter_m\": " + Fixed(truth.diameter_m) +
              ", \"observable\": " + (truth.observable ? "true" : "false") +
              ", \"frames_visible\": " + std::to_string(truth.frames_visible) +
+             ", \"frames_detectable\": " + std::to_string(truth.frames_detectable) +
              ", \"best_visible_fraction\": " + Fixed(truth.best_visible_fraction, 3) +
              ", \"red_fraction\": " + Fixed(truth.red, 3) +
              ", \"cluster\": " + std::to_string(spec.cluster) +

@@ -17,6 +17,9 @@ struct FruitTruth {
   double diameter_m = 0.0;
   double red = 0.0;
   int frames_visible = 0;
+  // Frames that count and whose visible part is large enough for the simulated detector to
+  // report (mask_min_area_px): without misses, what a mask-based count can see at best.
+  int frames_detectable = 0;
   double best_visible_fraction = 0.0;
   bool observable = false;
 };

@@ -363,7 +363,8 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
     for (const auto& fruit : session["fruits"]) {
       EXPECT_TRUE(fruit.contains("id") && fruit.contains("tree") && fruit.contains("position") &&
                   fruit.contains("diameter_m") && fruit.contains("observable") &&
-                  fruit.contains("frames_visible"));
+                  fruit.contains("frames_visible") && fruit.contains("frames_detectable"));
+      EXPECT_LE(fruit["frames_detectable"].get<int>(), fruit["frames_visible"].get<int>());
       const std::string id = fruit["id"];
       const double d = fruit["diameter_m"];
       if (session["index"] == 0) {

@@ -204,6 +204,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
 
     LidarScan scan;
     std::vector<int> frames_visible(model.fruits.size(), 0);
+    std::vector<int> frames_detectable(model.fruits.size(), 0);
     std::vector<double> best_fraction(model.fruits.size(), 0.0);
     Progress progress{options.progress, s, sessions};
     const uint64_t session_key = HashKey(seed, 0x5e5, static_cast<uint64_t>(s));
@@ -245,6 +246,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
             if (view.visible_px >= knobs.gt_min_visible_px &&
                 fraction >= knobs.gt_visible_fraction_min) {
               ++frames_visible[view.fruit];
+              if (view.visible_px >= knobs.mask_min_area_px) ++frames_detectable[view.fruit];
             }
           }
           bag.WriteImage(stamp, frame.rgb, knobs.camera_bayer > 0);
@@ -280,6 +282,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
       fruit.diameter_m = state.diameter_m;
       fruit.red = state.red;
       fruit.frames_visible = frames_visible[f];
+      fruit.frames_detectable = frames_detectable[f];
       fruit.best_visible_fraction = best_fraction[f];
       fruit.observable = frames_visible[f] >= knobs.gt_min_frames;
       summary.fruits_observable += fruit.observable ? 1 : 0;

@@ -216,5 +216,25 @@ TEST(NearestDepthClusterTest, NearestLargeEnoughClusterUpToAFruitDeep) {
   EXPECT_TRUE(NearestDepthCluster({}, options).empty());
 }
 
+TEST(NearestDepthClusterTest, AShareOfFewPointsQualifiesASmallFruit) {
+  FusionOptions options;
+  options.min_cluster_points = 3;
+  // A small fruit: two points at 1.50, a leaf behind it with four at 1.70.
+  const std::vector<float> depths = {1.70f, 1.50f, 1.71f, 1.51f, 1.72f, 1.73f};
+  std::vector<int> kept = NearestDepthCluster(depths, options);
+  ASSERT_EQ(kept.size(), 4u);
+  EXPECT_FLOAT_EQ(depths[kept.front()], 1.70f);
+  options.min_cluster_fraction = 0.25;  // ceil(0.25 x 6) = 2 points suffice
+  EXPECT_EQ(RequiredClusterPoints(6, options), 2u);
+  kept = NearestDepthCluster(depths, options);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_FLOAT_EQ(depths[kept.front()], 1.50f);
+  // Many points: min_cluster_points rules; never below one point.
+  EXPECT_EQ(RequiredClusterPoints(100, options), 3u);
+  EXPECT_EQ(RequiredClusterPoints(0, options), 1u);
+  options.min_cluster_fraction = 1.5;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 }  // namespace
 }  // namespace orchard::fusion

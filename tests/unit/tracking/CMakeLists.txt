@@ -3,6 +3,7 @@ add_executable(tracking_test
   frame_tracker_test.cc
   projected_mask_test.cc
   reidentify_test.cc
+  sphere_merge_test.cc
   visibility_rule_test.cc
   synthetic_scene.cc)
 target_include_directories(tracking_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -183,6 +183,33 @@ TEST(FrameTrackerTest, FastMotionNeedsTheReprojectedPoints) {
   EXPECT_EQ(RunTracker(walk, {}).size(), static_cast<size_t>(observations));
 }
 
+TEST(FrameTrackerTest, ASparseFootprintFallsBackToTheMovedMask) {
+  // One LiDAR point per mask (a small fruit): its footprint is a dot that overlaps no mask, so
+  // every observation starts a track, unless the dot is replaced by the moved last mask.
+  Walk walk = MakeWalk(TestCamera(), Orchard(), 30, [](int, int) { return true; });
+  int observations = 0;
+  for (auto& frame : walk.observations) {
+    for (fusion::Observation& o : frame) {
+      o.points_map.assign(1, o.centroid_map.cast<float>());
+      ++observations;
+    }
+  }
+  EXPECT_EQ(RunTracker(walk, {}).size(), static_cast<size_t>(observations));
+  TrackerOptions moved;
+  moved.min_footprint_coverage = 0.25;
+  const std::vector<Track> tracks = RunTracker(walk, moved);
+  EXPECT_LE(tracks.size(), Orchard().size() + 2);
+  size_t long_tracks = 0;
+  for (const Track& track : tracks) {
+    FruitOf(track, walk);
+    long_tracks += track.observations.size() > 1 ? 1 : 0;
+  }
+  // Slivers at the image border (a few px wide) may stay alone; every fruit gets one long track.
+  EXPECT_EQ(long_tracks, Orchard().size());
+  moved.min_footprint_coverage = 1.5;
+  EXPECT_FALSE(moved.Validate().ok());
+}
+
 fusion::Observation Bar(int64_t frame, int x) {
   fusion::Observation o;
   o.frame = frame;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace orchard::tracking {
@@ -29,6 +30,23 @@ TEST(VisibilityRuleTest, CountsObservationsShowingEnoughOfTheFruit) {
   EXPECT_EQ(WellSeenObservations(track, diameter, fx, 0.0), 4);
   EXPECT_EQ(WellSeenObservations(track, diameter, fx, 0.5), 1);
   EXPECT_EQ(WellSeenObservations(Track{}, diameter, fx, 0.3), 0);
+}
+
+TEST(VisibilityRuleTest, AFloorOnTheDiameterTurnsSliversOfAnUndersizedFruitBack) {
+  // A 7 cm fruit seen only in part, sized 4 cm from that part: its masks of 0.2 of the true disc
+  // look like 0.6 of the small one. With the session's median (7.2 cm) x 0.9 as a floor they
+  // are slivers again.
+  const double fx = 700.0;
+  const double disc = M_PI * 14.0 * 14.0;  // 7 cm at 1.75 m
+  Track track;
+  for (int i = 0; i < 5; ++i)
+    track.observations.push_back(ObservationOf(static_cast<int>(0.2 * disc), 1.75));
+  EXPECT_EQ(WellSeenObservations(track, 0.04, fx, 0.3), 5);
+  const double floor = DiameterFloor({0.070, 0.040, 0.075, 0.072, 0.068, 0.080, 0.073}, 0.9);
+  EXPECT_NEAR(floor, 0.9 * 0.072, 1e-12);
+  EXPECT_EQ(WellSeenObservations(track, std::max(0.04, floor), fx, 0.3), 0);
+  EXPECT_EQ(DiameterFloor({}, 0.9), 0.0);
+  EXPECT_EQ(DiameterFloor({0.05, 0.06}, 1.0), 0.06);
 }
 
 }  // namespace

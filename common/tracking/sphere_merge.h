@@ -1,0 +1,44 @@
+#pragma once
+
+// Sphere merge (ours), after sizing: two fruits cannot overlap, so tracks with disjoint frame
+// sets whose sized spheres have centres closer than `max_distance_fraction` x the larger
+// diameter are one fruit. These are mostly the passes on the two sides of a row that
+// re-identification left apart: when the passes disagree by a few centimetres, the footprints
+// of a small fruit miss each other while its centres still agree. Pairs merge closest first
+// with a union-find; a merge whose groups share a frame is refused. Tracks without a diameter
+// never merge.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "tracking/track.h"
+
+namespace orchard::tracking {
+
+struct SphereMergeOptions {
+  double max_distance_fraction = 0.0;  // 0: off
+
+  absl::Status Validate() const;
+};
+
+struct SphereMergeResult {
+  // Indices into the input, each group ascending, groups in the order of their first member;
+  // every input index is in exactly one group.
+  std::vector<std::vector<int>> groups;
+  int64_t merges = 0;
+  int64_t merges_blocked_by_frames = 0;
+};
+
+absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
+    absl::Span<const Track> tracks, absl::Span<const Eigen::Vector3d> centers,
+    absl::Span<const std::optional<double>> diameters_m, const SphereMergeOptions& options);
+
+// One track of all members' observations, sorted by frame; the id is the smallest member id.
+Track MergeTracks(std::vector<Track> members);
+
+}  // namespace orchard::tracking

@@ -1,0 +1,82 @@
+#include "tracking/sphere_merge.h"
+
+#include <gtest/gtest.h>
+
+namespace orchard::tracking {
+namespace {
+
+Track TrackOver(int64_t id, int64_t first, int64_t last) {
+  Track track;
+  track.id = id;
+  for (int64_t f = first; f <= last; ++f) {
+    fusion::Observation o;
+    o.frame = f;
+    track.observations.push_back(o);
+  }
+  return track;
+}
+
+struct Scene {
+  std::vector<Track> tracks;
+  std::vector<Eigen::Vector3d> centers;
+  std::vector<std::optional<double>> diameters;
+  void Add(Track track, Eigen::Vector3d center, std::optional<double> diameter) {
+    tracks.push_back(std::move(track));
+    centers.push_back(center);
+    diameters.push_back(diameter);
+  }
+};
+
+TEST(SphereMergeTest, MergesOverlappingSpheresWithDisjointFrames) {
+  Scene scene;
+  // 0: the first pass of a 5 cm fruit; 1: its return pass 2 cm off (40 % of the diameter).
+  scene.Add(TrackOver(7, 0, 4), {0.0, 0.0, 0.0}, 0.05);
+  scene.Add(TrackOver(3, 100, 104), {0.02, 0.0, 0.0}, 0.05);
+  // 2: a touching neighbour seen in the return pass, 5 cm away: two fruits.
+  scene.Add(TrackOver(9, 110, 114), {0.0, 0.05, 0.0}, 0.05);
+  // 3: a track sharing frames with 0, 1 cm away: never the same fruit.
+  scene.Add(TrackOver(11, 3, 6), {0.0, 0.0, 0.01}, 0.05);
+  // 4: unsized, on top of 0.
+  scene.Add(TrackOver(12, 200, 201), {0.0, 0.0, 0.0}, std::nullopt);
+
+  SphereMergeOptions options;
+  options.max_distance_fraction = 0.6;
+  absl::StatusOr<SphereMergeResult> result =
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  const std::vector<std::vector<int>> expected = {{0, 1}, {2}, {3}, {4}};
+  EXPECT_EQ(result->groups, expected);
+  EXPECT_EQ(result->merges, 1);
+  // 3 is near 1 too (2.2 cm) but shares frames with 0 once 0 and 1 are one group.
+  EXPECT_EQ(result->merges_blocked_by_frames, 2);
+
+  options.max_distance_fraction = 0.0;
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->groups.size(), scene.tracks.size());
+  EXPECT_EQ(result->merges, 0);
+}
+
+TEST(SphereMergeTest, RejectsBadInput) {
+  Scene scene;
+  scene.Add(TrackOver(1, 0, 1), {0.0, 0.0, 0.0}, 0.05);
+  SphereMergeOptions options;
+  options.max_distance_fraction = 1.5;
+  EXPECT_FALSE(GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options).ok());
+  options.max_distance_fraction = 0.5;
+  scene.centers.clear();
+  EXPECT_FALSE(GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options).ok());
+}
+
+TEST(SphereMergeTest, MergedTrackIsFrameSortedWithTheSmallestId) {
+  std::vector<Track> members;
+  members.push_back(TrackOver(8, 10, 11));
+  members.push_back(TrackOver(4, 0, 2));
+  const Track merged = MergeTracks(std::move(members));
+  EXPECT_EQ(merged.id, 4);
+  EXPECT_EQ(FrameSet(merged), (std::vector<int64_t>{0, 1, 2, 10, 11}));
+  EXPECT_TRUE(MergeTracks({}).empty());
+}
+
+}  // namespace
+}  // namespace orchard::tracking
