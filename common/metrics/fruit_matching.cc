@@ -205,15 +205,24 @@ absl::StatusOr<SessionMatch> MatchSession(const TruthSession& truth,
       absl::StatusOr<Matching> refined =
           AssignWithinGate(refined_positions, truths, options.gate_m);
       if (!refined.ok()) return refined.status();
-      // More matches win; within 1 % of the plain count (a fruit or two at the gate's edge)
-      // the smaller mean distance wins, so one lost edge match cannot keep a start-pose offset.
-      const int slack = std::max(1, chosen.matched / 100);
+      // The matching with more pairs within half the gate wins (an offset keeps pairs at the
+      // gate's edge, not in its core); equal cores: more pairs, then the smaller mean distance.
+      const auto core = [&](const Matching& m, const std::vector<Eigen::Vector3d>& positions) {
+        int n = 0;
+        for (size_t e = 0; e < positions.size(); ++e) {
+          const int t = m.truth_of_estimate[e];
+          if (t >= 0 && (positions[e] - truths[t]).norm() <= 0.5 * options.gate_m) ++n;
+        }
+        return n;
+      };
       const auto mean = [](const Matching& m) {
         return m.matched > 0 ? m.summed_distance_m / m.matched : 0.0;
       };
-      const bool better = refined->matched > chosen.matched ||
-                          (refined->matched >= chosen.matched - slack &&
-                           mean(*refined) <= mean(chosen));
+      const int refined_core = core(*refined, refined_positions);
+      const int chosen_core = core(chosen, chosen_positions);
+      const bool better = refined_core != chosen_core          ? refined_core > chosen_core
+                          : refined->matched != chosen.matched ? refined->matched > chosen.matched
+                                                               : mean(*refined) <= mean(chosen);
       if (better) {  // step (d)
         report.refined = true;
         report.correction = *correction;

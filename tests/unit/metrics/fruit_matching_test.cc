@@ -70,7 +70,7 @@ TEST(FruitMatchingTest, WorldFromOdomIsApplied) {
   EXPECT_TRUE(m->world_positions[0].isApprox(Eigen::Vector3d(10, 1, 1)));
 }
 
-TEST(FruitMatchingTest, RefinementNeverLosesMatches) {
+TEST(FruitMatchingTest, RefinementKeepsTheBetterMatching) {
   // Three estimates on a line (no rotation can be fitted), one far outlier pulls the
   // translation: step (d) keeps whichever matching is better.
   const TruthSession truth = Truths({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}});
@@ -106,6 +106,26 @@ TEST(FruitMatchingTest, RefinementMayLoseOneEdgePairToRemoveAnOffset) {
   EXPECT_EQ(m->matched, 199);
   EXPECT_NEAR(m->correction.translation().x(), -0.06, 0.005);
   EXPECT_LT(m->summed_distance_m / m->matched, 0.01);
+}
+
+TEST(FruitMatchingTest, AnOffsetIsRemovedEvenWhenSeveralEdgePairsAreLost) {
+  // As above with 6 of 200 estimates (3 %) on the wrong side of their fruits: the offset still
+  // goes, as the refined matching has more pairs in the gate's core (within 5 cm).
+  std::vector<Eigen::Vector3d> truths, estimates;
+  for (int i = 0; i < 20; ++i) {
+    for (int k = 0; k < 10; ++k) {
+      truths.emplace_back(0.5 * i, 0.1 * (k % 3), 0.5 * k);
+      estimates.push_back(truths.back() + Eigen::Vector3d(0.06, 0, 0));
+    }
+  }
+  for (int i : {7, 33, 68, 101, 150, 188}) estimates[i] = truths[i] + Eigen::Vector3d(-0.05, 0, 0);
+  const absl::StatusOr<SessionMatch> m =
+      MatchSession(Truths(truths), Estimates(estimates), MatchOptions());
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(m->matched_without_refinement, 200);
+  EXPECT_TRUE(m->refined);
+  EXPECT_EQ(m->matched, 194);
+  EXPECT_NEAR(m->correction.translation().x(), -0.06, 0.005);
 }
 
 TEST(FruitMatchingTest, ComponentsMatchTheWholeProblem) {
