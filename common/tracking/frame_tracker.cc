@@ -19,13 +19,6 @@ struct Reference {
   int area_px = 0;
 };
 
-const fusion::CameraView* ViewOf(const std::vector<fusion::CameraView>& views, int64_t frame) {
-  const auto it =
-      std::lower_bound(views.begin(), views.end(), frame,
-                       [](const fusion::CameraView& v, int64_t f) { return v.frame < f; });
-  return it != views.end() && it->frame == frame ? &*it : nullptr;
-}
-
 // The observation's mask moved by the pixel motion of its centroid from its own view to `view`.
 Reference MovedMaskOf(const fusion::Observation& o, const fusion::CameraView& own,
                       const geometry::CameraModel& camera, const fusion::CameraView& view) {
@@ -65,7 +58,7 @@ Reference ReferenceOf(const Track& track, const geometry::CameraModel& camera,
     const fusion::Observation& latest = *with_points.front();
     if (options.min_footprint_coverage > 0.0 &&
         projected.area_px < options.min_footprint_coverage * latest.area_px) {
-      if (const fusion::CameraView* own = ViewOf(views, latest.frame)) {
+      if (const fusion::CameraView* own = FindView(views, latest.frame)) {
         Reference moved = MovedMaskOf(latest, *own, camera, view);
         if (moved.area_px > 0) return moved;
       }

@@ -48,13 +48,6 @@ std::vector<int64_t> NearestFrames(const std::vector<int64_t>& frames,
   return nearest;
 }
 
-const fusion::CameraView* FindView(absl::Span<const fusion::CameraView> views, int64_t frame) {
-  const auto it =
-      std::lower_bound(views.begin(), views.end(), frame,
-                       [](const fusion::CameraView& v, int64_t f) { return v.frame < f; });
-  return (it != views.end() && it->frame == frame) ? &*it : nullptr;
-}
-
 std::optional<double> MeanIoU(const geometry::CameraModel& camera,
                               absl::Span<const fusion::CameraView> views,
                               const std::vector<int64_t>& frames,

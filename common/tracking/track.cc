@@ -4,6 +4,13 @@
 
 namespace orchard::tracking {
 
+const fusion::CameraView* FindView(absl::Span<const fusion::CameraView> views, int64_t frame) {
+  const auto it =
+      std::lower_bound(views.begin(), views.end(), frame,
+                       [](const fusion::CameraView& v, int64_t f) { return v.frame < f; });
+  return (it != views.end() && it->frame == frame) ? &*it : nullptr;
+}
+
 std::vector<int64_t> FrameSet(const Track& track) {
   std::vector<int64_t> frames;
   frames.reserve(track.observations.size());

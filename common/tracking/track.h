@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "absl/types/span.h"
 #include "fusion/observation.h"
 
 namespace orchard::tracking {
@@ -28,6 +29,8 @@ int LongestConsecutiveRun(const Track& track, int max_gap = 0);
 // Mean of the centroids of the observations that have points; nullopt when none has.
 std::optional<Eigen::Vector3d> MeanCentroid(const Track& track);
 int TotalPoints(const Track& track);
+// The view of `frame` in `views` (sorted by frame), or nullptr.
+const fusion::CameraView* FindView(absl::Span<const fusion::CameraView> views, int64_t frame);
 // Whether two sorted frame lists share no frame.
 bool DisjointFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b);
 

@@ -86,17 +86,22 @@ TEST(FruitMatchingTest, RefinementKeepsTheBetterMatching) {
   EXPECT_EQ(refined->matched_without_refinement, 3);
 }
 
+// 200 fruits on a grid, every estimate 6 cm off in x (a start-pose error).
+void OffsetGrid(std::vector<Eigen::Vector3d>* truths, std::vector<Eigen::Vector3d>* estimates) {
+  for (int i = 0; i < 20; ++i) {
+    for (int k = 0; k < 10; ++k) {
+      truths->emplace_back(0.5 * i, 0.1 * (k % 3), 0.5 * k);
+      estimates->push_back(truths->back() + Eigen::Vector3d(0.06, 0, 0));
+    }
+  }
+}
+
 TEST(FruitMatchingTest, RefinementMayLoseOneEdgePairToRemoveAnOffset) {
   // 200 fruits seen 6 cm off (a start-pose error); one estimate is 5 cm on the other side of its
   // fruit, so the correction moves it 11 cm away, past the gate. Keeping the offset for that one
   // pair would leave every position 6 cm wrong.
   std::vector<Eigen::Vector3d> truths, estimates;
-  for (int i = 0; i < 20; ++i) {
-    for (int k = 0; k < 10; ++k) {
-      truths.emplace_back(0.5 * i, 0.1 * (k % 3), 0.5 * k);
-      estimates.push_back(truths.back() + Eigen::Vector3d(0.06, 0, 0));
-    }
-  }
+  OffsetGrid(&truths, &estimates);
   estimates[7] = truths[7] + Eigen::Vector3d(-0.05, 0, 0);
   const absl::StatusOr<SessionMatch> m =
       MatchSession(Truths(truths), Estimates(estimates), MatchOptions());
@@ -112,12 +117,7 @@ TEST(FruitMatchingTest, AnOffsetIsRemovedEvenWhenSeveralEdgePairsAreLost) {
   // As above with 6 of 200 estimates (3 %) on the wrong side of their fruits: the offset still
   // goes, as the refined matching has more pairs in the gate's core (within 5 cm).
   std::vector<Eigen::Vector3d> truths, estimates;
-  for (int i = 0; i < 20; ++i) {
-    for (int k = 0; k < 10; ++k) {
-      truths.emplace_back(0.5 * i, 0.1 * (k % 3), 0.5 * k);
-      estimates.push_back(truths.back() + Eigen::Vector3d(0.06, 0, 0));
-    }
-  }
+  OffsetGrid(&truths, &estimates);
   for (int i : {7, 33, 68, 101, 150, 188}) estimates[i] = truths[i] + Eigen::Vector3d(-0.05, 0, 0);
   const absl::StatusOr<SessionMatch> m =
       MatchSession(Truths(truths), Estimates(estimates), MatchOptions());
