@@ -80,13 +80,17 @@ struct LocalizeOptions {
   segmentation::SegmenterOptions segmentation;
   fusion::PointWindowOptions window;
   // (ours) Scan-to-map registration that removes odometry drift (both sides of a row agree).
-  // With an odometry prior of 2 mm / 0.5 mrad per scan: without it the correction walked ~1 m
+  // With an odometry prior of 2 mm / 0.1 mrad per scan: without it the correction walked ~1 m
   // along a 40 m row (tuning seed row 404) and the two passes disagreed (count +37.7 % ->
-  // +16.8 %); on row 101 it halved the position median (1.6 -> 0.8 cm).
+  // +16.8 %); on row 101 it halved the position median (1.6 -> 0.8 cm). The rotation prior was
+  // 0.5 mrad until the return pass of a 40 m row was found turning 2 deg in its last 30 s (the
+  // pass registers to its own recent scans more than to the other side's trunk faces): 0.1 mrad
+  // (8 x a 1 deg / 100 m heading drift at 0.75 m/s and 10 scans/s) took row 404 from
+  // +4.3 to +1.6 % (duplicates 71 -> 18, position median 2.4 -> 2.1 cm).
   fusion::PoseCorrectorOptions pose_correction = [] {
     fusion::PoseCorrectorOptions p;
     p.prior_translation_m = 0.002;
-    p.prior_rotation_rad = 0.0005;
+    p.prior_rotation_rad = 0.0001;
     return p;
   }();
   fusion::FusionOptions fusion;

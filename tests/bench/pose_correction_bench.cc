@@ -11,6 +11,7 @@
 //
 //   pose_correction_bench --bag B [--bag B2] [--truth ground_truth.json --session K]
 //                         [--opt name=value ...] [--disable] [--print-every S]
+//                         [--per-trunk]   # each corrected pass-to-pass pair
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -189,8 +190,9 @@ struct Agreement {
   Eigen::Vector2d mean_offset = Eigen::Vector2d::Zero();  // b - a
 };
 
-// Each trunk of `a` with its nearest in `b` (within 0.3 m).
-Agreement Compare(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+// Each trunk of `a` with its nearest in `b` (within 0.3 m); `print`: one line per pair.
+Agreement Compare(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                  bool print = false) {
   Agreement out;
   for (const Eigen::Vector2d& p : a) {
     double best = 0.3;
@@ -199,6 +201,10 @@ Agreement Compare(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen
       if ((q - p).norm() < best) best = (q - p).norm(), match = &q;
     }
     if (match == nullptr) continue;
+    if (print) {
+      std::printf("    (%+8.3f %+8.3f) -> (%+.3f %+.3f) %.3f m\n", p.x(), p.y(), match->x() - p.x(),
+                  match->y() - p.y(), best);
+    }
     ++out.matched;
     out.mean += best;
     out.max = std::max(out.max, best);
@@ -223,6 +229,7 @@ int main(int argc, char** argv) {
   std::string truth_path;
   int session = 0;
   double print_every_s = 2.0;
+  bool per_trunk = false;
   PoseCorrectorOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -235,6 +242,8 @@ int main(int argc, char** argv) {
       session = std::atoi(argv[++i]);
     } else if (a == "--print-every" && has_value) {
       print_every_s = std::atof(argv[++i]);
+    } else if (a == "--per-trunk") {
+      per_trunk = true;
     } else if (a == "--disable") {
       options.enabled = false;
     } else if (a == "--opt" && has_value) {
@@ -248,7 +257,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s --bag B [--bag B2] [--truth ground_truth.json --session K] "
-                   "[--opt name=value] [--disable] [--print-every S]\n",
+                   "[--opt name=value] [--disable] [--print-every S] [--per-trunk]\n",
                    argv[0]);
       return 2;
     }
@@ -317,7 +326,7 @@ int main(int argc, char** argv) {
   const std::vector<Eigen::Vector2d> cor2 = Trunks(sink.map(3));
   std::printf("pass-to-pass trunk/post disagreement (return minus first pass):\n");
   PrintAgreement("raw odometry", Compare(raw1, raw2), raw1.size(), raw2.size());
-  PrintAgreement("corrected", Compare(cor1, cor2), cor1.size(), cor2.size());
+  PrintAgreement("corrected", Compare(cor1, cor2, per_trunk), cor1.size(), cor2.size());
 
   if (truth_path.empty()) return 0;
   absl::StatusOr<std::vector<orchard::metrics::TruthTree>> truth_trees =
@@ -329,13 +338,13 @@ int main(int argc, char** argv) {
   std::vector<Eigen::Vector2d> trees;
   for (const orchard::metrics::TruthTree& t : *truth_trees) trees.push_back(t.position.head<2>());
   std::printf("trunks against the true trees (detected minus truth; posts are not trees):\n");
-  auto score = [&](const char* what, const std::vector<Eigen::Vector2d>& detected) {
+  auto score = [&](const char* what, const std::vector<Eigen::Vector2d>& detected, bool print) {
     // Nearest true tree within 0.3 m: posts stand 0.5 m from trees, so they do not match.
-    PrintAgreement(what, Compare(trees, detected), trees.size(), detected.size());
+    PrintAgreement(what, Compare(trees, detected, print), trees.size(), detected.size());
   };
-  score("raw odometry, first pass", raw1);
-  score("raw odometry, return pass", raw2);
-  score("corrected, first pass", cor1);
-  score("corrected, return pass", cor2);
+  score("raw odometry, first pass", raw1, false);
+  score("raw odometry, return pass", raw2, false);
+  score("corrected, first pass", cor1, per_trunk);
+  score("corrected, return pass", cor2, per_trunk);
   return 0;
 }

@@ -207,10 +207,11 @@ TEST(PoseCorrectorTest, KeepsDriftingOdometryOnTheMap) {
 }
 
 TEST(PoseCorrectorTest, OdometryPriorLimitsTheStepPerScan) {
-  // A prior of the odometry's own drift per scan still follows the drift.
+  // A prior of the pipeline's strength (2 mm / 0.1 mrad per scan, about twice this walk's yaw
+  // drift of 0.03 deg/m) still follows the drift.
   PoseCorrectorOptions options = TestOptions();
   options.prior_translation_m = 0.002;
-  options.prior_rotation_rad = 0.0005;
+  options.prior_rotation_rad = 0.0001;
   PoseCorrector with_prior(options);
   const WalkErrors errors = Walk(&with_prior, WalkDuration());
   EXPECT_LT(errors.max_corrected_m, 0.05);
