@@ -10,6 +10,7 @@
 #include "refinement/reprojection_refinement.h"
 #include "sizing/size_estimate.h"
 #include "tracking/count_rule.h"
+#include "tracking/fragment_merge.h"
 #include "tracking/reidentify.h"
 #include "tracking/sphere_merge.h"
 #include "tracking/visibility_rule.h"
@@ -86,17 +87,47 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     summary.tracks_merged_by_reid += static_cast<int64_t>(before - tracks.size());
     return absl::OkStatus();
   };
+  // Short tracks join their nearest neighbour (tracking/fragment_merge.h), before the count.
+  // The count rule's total frames apply only where the fragment merge runs.
+  tracking::CountRuleOptions count_options = options.count;
+  count_options.min_total_frames = 0;
+  auto fragments = [&]() -> absl::Status {
+    if (!tracking::FragmentMergeActive(tracks, options.fragment_merge)) return absl::OkStatus();
+    count_options.min_total_frames = options.count.min_total_frames;
+    const double rate = FrameRateHz(input.views);
+    std::vector<bool> is_short;
+    std::vector<std::optional<Eigen::Vector3d>> centers;
+    for (const tracking::Track& t : tracks) {
+      is_short.push_back(tracking::IsFragment(t, tracking::PassesCountRule(t, options.count, rate),
+                                              options.fragment_merge));
+      centers.push_back(tracking::MeanCentroid(t));
+    }
+    ORCHARD_ASSIGN_OR_RETURN(
+        const tracking::FragmentMergeResult merge,
+        tracking::GroupFragments(tracks, centers, is_short, options.fragment_merge));
+    std::vector<tracking::Track> out;
+    for (const std::vector<int>& group : merge.groups) {
+      std::vector<tracking::Track> members;
+      for (int i : group) members.push_back(std::move(tracks[i]));
+      out.push_back(group.size() == 1 ? std::move(members.front())
+                                      : tracking::MergeTracks(std::move(members)));
+    }
+    tracks = std::move(out);
+    summary.tracks_merged_by_fragment += merge.merges;
+    return absl::OkStatus();
+  };
   auto count = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("count", 0.3));
     ORCHARD_ASSIGN_OR_RETURN(
         tracking::CountSplit split,
-        tracking::ApplyCountRule(std::move(tracks), options.count, FrameRateHz(input.views)));
+        tracking::ApplyCountRule(std::move(tracks), count_options, FrameRateHz(input.views)));
     summary.tracks_dropped_by_count_rule += static_cast<int64_t>(split.dropped.size());
     tracks = std::move(split.counted);
     return absl::OkStatus();
   };
   if (options.pipeline.count_after_reid) {
     ORCHARD_RETURN_IF_ERROR(reid());
+    ORCHARD_RETURN_IF_ERROR(fragments());
     ORCHARD_RETURN_IF_ERROR(count());
   } else {
     ORCHARD_RETURN_IF_ERROR(count());

@@ -55,6 +55,7 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("refinement", refinement.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("reid", reid.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sphere_merge", sphere_merge.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("fragment_merge", fragment_merge.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sizing", sizing.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));

@@ -14,6 +14,7 @@
 #include "segmentation/segmenter.h"
 #include "sizing/sizing_options.h"
 #include "tracking/count_rule.h"
+#include "tracking/fragment_merge.h"
 #include "tracking/frame_tracker.h"
 #include "tracking/reidentify.h"
 #include "tracking/sphere_merge.h"
@@ -107,6 +108,9 @@ struct LocalizeOptions {
     tracking::CountRuleOptions c;
     c.min_consecutive_frames = 2;
     c.reference_rate_hz = 5.0;
+    // (ours) Where the fragment merge below runs: a track of runs of any length counts when seen
+    // in more than 3 frames in all (METHOD.md's number, the simulator's observability rule).
+    c.min_total_frames = 3;
     return c;
   }();
   refinement::RefineOptions refinement;
@@ -121,8 +125,28 @@ struct LocalizeOptions {
     return r;
   }();
   // (ours) After sizing and the visibility rule, tracks with disjoint frames whose spheres
-  // overlap (centres nearer than this fraction of the larger diameter) are one fruit.
-  tracking::SphereMergeOptions sphere_merge;
+  // overlap (centres nearer than half the larger diameter) are one fruit.
+  tracking::SphereMergeOptions sphere_merge = [] {
+    tracking::SphereMergeOptions m;
+    m.max_distance_fraction = 0.5;
+    return m;
+  }();
+  // (ours) Between re-identification and the count rule, in a session whose median mask is at
+  // most 12 px across, short tracks with masks at most 10 px across join the nearest track
+  // within 5 cm (tracking/fragment_merge.h); with count.min_total_frames (applied only where
+  // the merge runs) the joined frames count. Small fruit seen for two frames from each
+  // side of a row, its footprints a few pixels wide and centimetres apart, was dropped piece by
+  // piece. Chosen on the tuning seeds with the sphere merge at 0.5 (mean absolute session error
+  // over row 101 and season 11: 6.3 -> 4.8 %; season 11 05-24 -18.3 -> -11.4 %, row 101 07-04
+  // +1.7 -> +5.2 %). `--param fragment_merge.max_distance_m=0 --param count.min_total_frames=0
+  // --param sphere_merge.max_distance_fraction=0` restores the previous rules.
+  tracking::FragmentMergeOptions fragment_merge = [] {
+    tracking::FragmentMergeOptions f;
+    f.max_distance_m = 0.05;
+    f.max_mask_px = 10.0;
+    f.max_session_mask_px = 12.0;
+    return f;
+  }();
   sizing::SizingOptions sizing;
   TreeOptions trees;
   PipelineOptions pipeline;

@@ -2,7 +2,9 @@
 # Depends on fusion/observation.h only (header-only here; orchard_fusion is not linked).
 add_library(orchard_tracking
   count_rule.cc
+  fragment_merge.cc
   frame_tracker.cc
+  merge_groups.cc
   projected_mask.cc
   reidentify.cc
   sphere_merge.cc

@@ -14,24 +14,43 @@ absl::Status CountRuleOptions::Validate() const {
   if (max_gap_frames < 0) {
     return absl::InvalidArgumentError("count rule max_gap_frames must be >= 0");
   }
+  if (min_total_frames < 0) {
+    return absl::InvalidArgumentError("count rule min_total_frames must be >= 0");
+  }
   if (!(reference_rate_hz >= 0.0)) {
     return absl::InvalidArgumentError("count rule reference_rate_hz must be >= 0");
   }
   return absl::OkStatus();
 }
 
-int RequiredRun(const CountRuleOptions& options, double frame_rate_hz) {
+namespace {
+
+// The frames a passing track is seen in, (minimum + 1), scale with the rate: the same time in
+// view.
+int Scaled(int minimum, const CountRuleOptions& options, double frame_rate_hz) {
   if (options.reference_rate_hz <= 0.0 || !(frame_rate_hz > options.reference_rate_hz)) {
-    return options.min_consecutive_frames;
+    return minimum;
   }
-  // The frames a passing track is seen in, (min + 1), scale with the rate: the same time in view.
-  const double seen =
-      (options.min_consecutive_frames + 1) * frame_rate_hz / options.reference_rate_hz;
+  const double seen = (minimum + 1) * frame_rate_hz / options.reference_rate_hz;
   return static_cast<int>(std::lround(seen)) - 1;
 }
 
+}  // namespace
+
+int RequiredRun(const CountRuleOptions& options, double frame_rate_hz) {
+  return Scaled(options.min_consecutive_frames, options, frame_rate_hz);
+}
+
+int RequiredTotal(const CountRuleOptions& options, double frame_rate_hz) {
+  return Scaled(options.min_total_frames, options, frame_rate_hz);
+}
+
 bool PassesCountRule(const Track& track, const CountRuleOptions& options, double frame_rate_hz) {
-  return LongestConsecutiveRun(track, options.max_gap_frames) > RequiredRun(options, frame_rate_hz);
+  if (LongestConsecutiveRun(track, options.max_gap_frames) > RequiredRun(options, frame_rate_hz)) {
+    return true;
+  }
+  return options.min_total_frames > 0 &&
+         static_cast<int>(track.observations.size()) > RequiredTotal(options, frame_rate_hz);
 }
 
 absl::StatusOr<CountSplit> ApplyCountRule(std::vector<Track> tracks,

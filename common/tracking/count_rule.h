@@ -10,6 +10,10 @@
 //   passing track is seen in (min_consecutive_frames + 1) grow in proportion, so the rule asks
 //   for the same time in view (a 10 Hz camera gives twice the frames of a 5 Hz one to every
 //   track, false ones included): > 3 at 5 Hz is > 7 at 10 Hz.
+// - `min_total_frames` (ours, 0: off): a track also counts when seen in more than this many
+//   frames in all, in runs of any length (scaled with the rate as the run). A fruit seen in two
+//   frames from each side of a row, its fragments joined (tracking/fragment_merge.h), is seen in
+//   four frames as METHOD's "more than 3 frames" asks, though in no run of three.
 
 #include <vector>
 
@@ -24,12 +28,15 @@ struct CountRuleOptions {
   int min_consecutive_frames = 3;  // counted when the longest run is strictly longer
   int max_gap_frames = 0;
   double reference_rate_hz = 0.0;
+  int min_total_frames = 0;
 
   absl::Status Validate() const;
 };
 
 // The run a track must exceed at `frame_rate_hz` (<= 0: unknown, no scaling).
 int RequiredRun(const CountRuleOptions& options, double frame_rate_hz);
+// The frames in all a track must exceed (when min_total_frames > 0), scaled the same way.
+int RequiredTotal(const CountRuleOptions& options, double frame_rate_hz);
 
 bool PassesCountRule(const Track& track, const CountRuleOptions& options = {},
                      double frame_rate_hz = 0.0);

@@ -6,49 +6,25 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "tracking/merge_groups.h"
 
 namespace orchard::tracking {
 namespace {
 
-struct Candidate {
-  double distance;
-  int a, b;
-};
-
-std::vector<Candidate> CandidatePairs(absl::Span<const Eigen::Vector3d> centers,
-                                      absl::Span<const std::optional<double>> diameters,
-                                      double fraction) {
-  std::vector<int> order;
+// Sized tracks whose centres are nearer than `fraction` x the larger diameter.
+std::vector<MergeCandidate> CandidatePairs(absl::Span<const Eigen::Vector3d> centers,
+                                           absl::Span<const std::optional<double>> diameters,
+                                           double fraction) {
+  std::vector<int> sized;
   double largest = 0.0;
   for (int i = 0; i < static_cast<int>(centers.size()); ++i) {
     if (!diameters[i] || !(*diameters[i] > 0.0)) continue;
-    order.push_back(i);
+    sized.push_back(i);
     largest = std::max(largest, *diameters[i]);
   }
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return centers[a].x() < centers[b].x(); });
-  std::vector<Candidate> pairs;
-  const double reach = fraction * largest;
-  for (size_t p = 0; p < order.size(); ++p) {
-    const int a = order[p];
-    for (size_t q = p + 1; q < order.size(); ++q) {
-      const int b = order[q];
-      if (centers[b].x() - centers[a].x() > reach) break;
-      const double distance = (centers[a] - centers[b]).norm();
-      if (distance < fraction * std::max(*diameters[a], *diameters[b])) {
-        pairs.push_back({distance, std::min(a, b), std::max(a, b)});
-      }
-    }
-  }
-  std::sort(pairs.begin(), pairs.end(), [](const Candidate& x, const Candidate& y) {
-    return std::tie(x.distance, x.a, x.b) < std::tie(y.distance, y.a, y.b);
+  return NearPairs(centers, std::move(sized), fraction * largest, [&](int a, int b, double d) {
+    return d < fraction * std::max(*diameters[a], *diameters[b]);
   });
-  return pairs;
-}
-
-int Root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
 }
 
 }  // namespace
@@ -77,47 +53,20 @@ absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
 
   SphereMergeResult result;
   if (options.max_distance_fraction > 0.0) {
-    for (const Candidate& c : CandidatePairs(centers, diameters_m, options.max_distance_fraction)) {
-      const int ra = Root(parent, c.a), rb = Root(parent, c.b);
+    for (const MergeCandidate& c :
+         CandidatePairs(centers, diameters_m, options.max_distance_fraction)) {
+      const int ra = MergeRoot(parent, c.a), rb = MergeRoot(parent, c.b);
       if (ra == rb) continue;
       if (!DisjointFrames(frames[ra], frames[rb])) {
         ++result.merges_blocked_by_frames;
         continue;
       }
-      const int keep = std::min(ra, rb), gone = std::max(ra, rb);
-      parent[gone] = keep;
-      std::vector<int64_t> merged;
-      std::merge(frames[keep].begin(), frames[keep].end(), frames[gone].begin(), frames[gone].end(),
-                 std::back_inserter(merged));
-      frames[keep] = std::move(merged);
-      frames[gone].clear();
+      JoinRoots(parent, frames, ra, rb);
       ++result.merges;
     }
   }
-  std::vector<int> group_of_root(n, -1);
-  for (int i = 0; i < n; ++i) {
-    const int root = Root(parent, i);
-    if (group_of_root[root] < 0) {
-      group_of_root[root] = static_cast<int>(result.groups.size());
-      result.groups.emplace_back();
-    }
-    result.groups[group_of_root[root]].push_back(i);
-  }
+  result.groups = MergeGroups(parent);
   return result;
-}
-
-Track MergeTracks(std::vector<Track> members) {
-  Track merged;
-  if (members.empty()) return merged;
-  merged.id = members.front().id;
-  for (Track& member : members) {
-    merged.id = std::min(merged.id, member.id);
-    for (fusion::Observation& o : member.observations) merged.observations.push_back(std::move(o));
-  }
-  std::stable_sort(
-      merged.observations.begin(), merged.observations.end(),
-      [](const fusion::Observation& x, const fusion::Observation& y) { return x.frame < y.frame; });
-  return merged;
 }
 
 }  // namespace orchard::tracking

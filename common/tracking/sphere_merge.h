@@ -16,6 +16,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "tracking/merge_groups.h"
 #include "tracking/track.h"
 
 namespace orchard::tracking {
@@ -37,8 +38,5 @@ struct SphereMergeResult {
 absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
     absl::Span<const Track> tracks, absl::Span<const Eigen::Vector3d> centers,
     absl::Span<const std::optional<double>> diameters_m, const SphereMergeOptions& options);
-
-// One track of all members' observations, sorted by frame; the id is the smallest member id.
-Track MergeTracks(std::vector<Track> members);
 
 }  // namespace orchard::tracking

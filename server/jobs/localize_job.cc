@@ -108,6 +108,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tracks_merged_by_reid", s.tracks_merged_by_reid},
           {"tracks_dropped_by_count_rule", s.tracks_dropped_by_count_rule},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
+          {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},
           {"fruits", s.fruits},
           {"fruits_sized", s.fruits_sized},
           {"fruits_with_tree", s.fruits_with_tree},

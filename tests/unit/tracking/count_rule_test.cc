@@ -72,6 +72,26 @@ TEST(CountRuleTest, ScalesWithTheFrameRate) {
   EXPECT_FALSE(options.Validate().ok());
 }
 
+TEST(CountRuleTest, TotalFramesCountRunsOfAnyLength) {
+  // Two frames from each side of a row, joined: no run of three, four frames in all.
+  const Track joined = TrackWithFrames(0, {10, 11, 150, 151});
+  CountRuleOptions options;
+  options.min_consecutive_frames = 2;
+  EXPECT_FALSE(PassesCountRule(joined, options));
+  options.min_total_frames = 3;
+  EXPECT_TRUE(PassesCountRule(joined, options));
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {10, 11, 150}), options));
+  // A long enough run still counts on its own.
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {4, 5, 6}), options));
+  // Scaled with the rate as the run: at 10 Hz more than 7 frames in all.
+  options.reference_rate_hz = 5.0;
+  EXPECT_EQ(RequiredTotal(options, 10.0), 7);
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4, 50, 51, 52}), options, 10.0));
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4, 50, 51, 52, 53}), options, 10.0));
+  options.min_total_frames = -1;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(CountRuleTest, SplitKeepsOrderAndReports) {
   std::vector<Track> tracks = {TrackWithFrames(10, {0, 1, 2, 3, 4}), TrackWithFrames(11, {3}),
                                TrackWithFrames(12, {5, 6, 7, 8}), TrackWithFrames(13, {1, 2})};

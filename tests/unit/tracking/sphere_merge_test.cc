@@ -2,19 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/tracking/test_tracks.h"
+
 namespace orchard::tracking {
 namespace {
-
-Track TrackOver(int64_t id, int64_t first, int64_t last) {
-  Track track;
-  track.id = id;
-  for (int64_t f = first; f <= last; ++f) {
-    fusion::Observation o;
-    o.frame = f;
-    track.observations.push_back(o);
-  }
-  return track;
-}
 
 struct Scene {
   std::vector<Track> tracks;

@@ -1,0 +1,112 @@
+#include "tracking/fragment_merge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "tracking/merge_groups.h"
+
+namespace orchard::tracking {
+namespace {
+
+// Pairs within `reach` with at least one fragment; tracks without a centre take no part.
+std::vector<MergeCandidate> CandidatePairs(absl::Span<const std::optional<Eigen::Vector3d>> centers,
+                                           const std::vector<bool>& is_short, double reach) {
+  std::vector<Eigen::Vector3d> at(centers.size(), Eigen::Vector3d::Zero());
+  std::vector<int> members;
+  for (int i = 0; i < static_cast<int>(centers.size()); ++i) {
+    if (!centers[i]) continue;
+    at[i] = *centers[i];
+    members.push_back(i);
+  }
+  return NearPairs(at, std::move(members), reach,
+                   [&](int a, int b, double) { return is_short[a] || is_short[b]; });
+}
+
+}  // namespace
+
+absl::Status FragmentMergeOptions::Validate() const {
+  if (!(max_distance_m >= 0.0 && max_distance_m <= 1.0)) {
+    return absl::InvalidArgumentError("fragment merge max_distance_m must be in [0, 1] m");
+  }
+  if (!(max_mask_px >= 0.0) || !(max_session_mask_px >= 0.0)) {
+    return absl::InvalidArgumentError(
+        "fragment merge max_mask_px and max_session_mask_px must be >= 0");
+  }
+  return absl::OkStatus();
+}
+
+double MedianMaskDiameterPx(absl::Span<const Track> tracks) {
+  std::vector<double> d;
+  for (const Track& t : tracks) {
+    for (const fusion::Observation& o : t.observations) {
+      d.push_back(std::sqrt(4.0 * std::max(0, o.area_px) / M_PI));
+    }
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOptions& options) {
+  if (!(options.max_distance_m > 0.0)) return false;
+  return options.max_session_mask_px <= 0.0 ||
+         MedianMaskDiameterPx(tracks) <= options.max_session_mask_px;
+}
+
+double MeanMaskDiameterPx(const Track& track) {
+  if (track.observations.empty()) return 0.0;
+  double sum = 0.0;
+  for (const fusion::Observation& o : track.observations) {
+    sum += std::sqrt(4.0 * std::max(0, o.area_px) / M_PI);
+  }
+  return sum / static_cast<double>(track.observations.size());
+}
+
+bool IsFragment(const Track& track, bool counted, const FragmentMergeOptions& options) {
+  if (counted) return false;
+  return options.max_mask_px <= 0.0 || MeanMaskDiameterPx(track) <= options.max_mask_px;
+}
+
+absl::StatusOr<FragmentMergeResult> GroupFragments(
+    absl::Span<const Track> tracks, absl::Span<const std::optional<Eigen::Vector3d>> centers,
+    const std::vector<bool>& is_short, const FragmentMergeOptions& options) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (centers.size() != tracks.size() || is_short.size() != tracks.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("fragment merge: ", tracks.size(), " tracks, ",
+                                                   centers.size(), " centres, ", is_short.size(),
+                                                   " short flags"));
+  }
+  const int n = static_cast<int>(tracks.size());
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::vector<int64_t>> frames(n);
+  std::vector<int> long_members(n);
+  for (int i = 0; i < n; ++i) {
+    frames[i] = FrameSet(tracks[i]);
+    long_members[i] = is_short[i] ? 0 : 1;
+  }
+
+  FragmentMergeResult result;
+  if (options.max_distance_m > 0.0) {
+    for (const MergeCandidate& c : CandidatePairs(centers, is_short, options.max_distance_m)) {
+      const int ra = MergeRoot(parent, c.a), rb = MergeRoot(parent, c.b);
+      if (ra == rb) continue;
+      if (long_members[ra] + long_members[rb] > 1 || !DisjointFrames(frames[ra], frames[rb])) {
+        ++result.merges_blocked;
+        continue;
+      }
+      const int long_total = long_members[ra] + long_members[rb];
+      long_members[JoinRoots(parent, frames, ra, rb)] = long_total;
+      ++result.merges;
+    }
+  }
+  result.groups = MergeGroups(parent);
+  return result;
+}
+
+}  // namespace orchard::tracking

@@ -1,0 +1,64 @@
+#pragma once
+
+// Fragment merge (ours), between re-identification and the count rule: a small fruit seen in a
+// few frames from each pass (or whose track broke) leaves short tracks that the count rule
+// drops one by one, and whose footprints, a few pixels wide and centimetres off each other,
+// re-identification cannot overlap. Here a short track (`is_short`: it fails the count rule on
+// its own) joins the nearest track within `max_distance_m` (mean observation centroids), closest
+// pairs first with a union-find; a merge whose groups share a frame, or that would join two
+// tracks that are not short, is refused. The count rule then sees the merged frames
+// (CountRuleOptions::min_total_frames).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "tracking/track.h"
+
+namespace orchard::tracking {
+
+struct FragmentMergeOptions {
+  double max_distance_m = 0.0;  // 0: off
+  // Only fragments whose masks are small join: a mean equivalent diameter (of a disc of the
+  // mask's area) of at most this many pixels (0: any size). Footprint IoU fails for masks a
+  // few pixels across; larger fruit is left to re-identification.
+  double max_mask_px = 0.0;
+  // The merge runs only in a session whose masks are small: the median equivalent diameter of
+  // all its masks at most this many pixels (0: every session). Larger fruit fragments less,
+  // and its short tracks are partial views of fruit that is counted anyway.
+  double max_session_mask_px = 0.0;
+
+  absl::Status Validate() const;
+};
+
+struct FragmentMergeResult {
+  // Indices into the input, each group ascending, groups in the order of their first member;
+  // every input index is in exactly one group.
+  std::vector<std::vector<int>> groups;
+  int64_t merges = 0;
+  int64_t merges_blocked = 0;  // shared frames, or two tracks that are not short
+};
+
+// Mean equivalent diameter sqrt(4 area / pi) of the track's masks, pixels (0 when empty).
+double MeanMaskDiameterPx(const Track& track);
+
+// `centers`: one per track, nullopt for a track without points (never merged). `is_short`: the
+// track fails the count rule (callers apply max_mask_px, see IsFragment).
+// Median equivalent diameter of all masks of the tracks, pixels (0 when none).
+double MedianMaskDiameterPx(absl::Span<const Track> tracks);
+// Whether the merge runs on these tracks: max_distance_m > 0 and the session gate passes.
+bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOptions& options);
+
+// A track that fails the count rule on its own (`counted` false) and, with max_mask_px, has
+// small masks.
+bool IsFragment(const Track& track, bool counted, const FragmentMergeOptions& options);
+
+absl::StatusOr<FragmentMergeResult> GroupFragments(
+    absl::Span<const Track> tracks, absl::Span<const std::optional<Eigen::Vector3d>> centers,
+    const std::vector<bool>& is_short, const FragmentMergeOptions& options);
+
+}  // namespace orchard::tracking
