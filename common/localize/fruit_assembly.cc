@@ -169,13 +169,21 @@ absl::Status MergeOverlappingFruits(const LocalizeOptions& options, const Assemb
       continue;
     }
     std::vector<tracking::Track> members;
-    for (int i : group) members.push_back(std::move(tracks[i]));
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    double weight = 0.0;
+    for (int i : group) {
+      const double n = static_cast<double>(tracks[i].observations.size());
+      position += n * positions[i];
+      weight += n;
+      members.push_back(std::move(tracks[i]));
+    }
     tracking::Track merged = tracking::MergeTracks(std::move(members));
     ORCHARD_ASSIGN_OR_RETURN(
         sizing::SizeEstimate size,
         sizing::EstimateSize(merged.observations, input.camera, options.sizing, input.views));
-    std::optional<Eigen::Vector3d> position = PositionOf(options.pipeline, merged, size);
-    out_positions.push_back(position ? *position : positions[group[0]]);
+    // The members' (refined) positions, weighted by their observations.
+    out_positions.push_back(weight > 0.0 ? Eigen::Vector3d(position / weight)
+                                         : positions[group[0]]);
     out_sizes.push_back(std::move(size));
     out_tracks.push_back(std::move(merged));
   }
@@ -247,10 +255,6 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     if (options.pipeline.min_visible_fraction > 0.0) {
       ApplyVisibilityRule(options.pipeline, input.camera.fx, summary, sizes, positions, kept);
     }
-    if (options.sphere_merge.max_distance_fraction > 0.0) {
-      ORCHARD_RETURN_IF_ERROR(
-          MergeOverlappingFruits(options, input, summary, sizes, positions, kept));
-    }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("refine", 0.6));
     if (options.refinement.enabled && !kept.empty()) {
@@ -273,6 +277,12 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
       summary.refinement_final_cost = refined.summary.final_cost;
     } else {
       summary.refinement_report = "refinement disabled";
+    }
+    // After refinement: the two sides' tracks of a fruit start from their own LiDAR caps; the
+    // refined positions, triangulated from the masks, agree better.
+    if (options.sphere_merge.max_distance_fraction > 0.0) {
+      ORCHARD_RETURN_IF_ERROR(
+          MergeOverlappingFruits(options, input, summary, sizes, positions, kept));
     }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("trees", 0.8));

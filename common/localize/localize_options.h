@@ -124,8 +124,10 @@ struct LocalizeOptions {
     r.min_iou = 0.10;
     return r;
   }();
-  // (ours) After sizing and the visibility rule, tracks with disjoint frames whose spheres
-  // overlap (centres nearer than half the larger diameter) are one fruit.
+  // (ours) After sizing, the visibility rule and refinement, tracks with disjoint frames whose
+  // spheres overlap (refined centres nearer than half the larger diameter) are one fruit. Before
+  // refinement the two sides' tracks of a fruit sit on their own LiDAR caps and few merged
+  // (tuning season 11 07-04: 7 merges, +3.3 %; after refinement 20, +0.4 %).
   tracking::SphereMergeOptions sphere_merge = [] {
     tracking::SphereMergeOptions m;
     m.max_distance_fraction = 0.5;

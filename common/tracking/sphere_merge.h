@@ -1,8 +1,8 @@
 #pragma once
 
-// Sphere merge (ours), after sizing: two fruits cannot overlap, so tracks with disjoint frame
-// sets whose sized spheres have centres closer than `max_distance_fraction` x the larger
-// diameter are one fruit. These are mostly the passes on the two sides of a row that
+// Sphere merge (ours), after sizing and refinement: two fruits cannot overlap, so tracks with
+// disjoint frame sets whose sized spheres have centres closer than `max_distance_fraction` x the
+// larger diameter are one fruit. These are mostly the passes on the two sides of a row that
 // re-identification left apart: when the passes disagree by a few centimetres, the footprints
 // of a small fruit miss each other while its centres still agree. Pairs merge closest first
 // with a union-find; a merge whose groups share a frame is refused. Tracks without a diameter
