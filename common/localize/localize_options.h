@@ -138,9 +138,10 @@ struct LocalizeOptions {
   // within 5 cm (tracking/fragment_merge.h); with count.min_total_frames (applied only where
   // the merge runs) the joined frames count. Small fruit seen for two frames from each
   // side of a row, its footprints a few pixels wide and centimetres apart, was dropped piece by
-  // piece. Chosen on the tuning seeds with the sphere merge at 0.5 (mean absolute session error
-  // over row 101 and season 11: 6.3 -> 4.8 %; season 11 05-24 -18.3 -> -11.4 %, row 101 07-04
-  // +1.7 -> +5.2 %). `--param fragment_merge.max_distance_m=0 --param count.min_total_frames=0
+  // piece. Chosen on the tuning seeds with the sphere merge (mean absolute session error over
+  // row 101 and season 11: 6.3 -> 3.9 %; season 11 05-24 -18.3 -> -12.4 %). Without the session
+  // gate larger fruit overcounted (row 101 07-04 +5.2 %, gated +1.4 %; row 403 at 10 Hz +7.0 %,
+  // gated +1.2 %). `--param fragment_merge.max_distance_m=0 --param count.min_total_frames=0
   // --param sphere_merge.max_distance_fraction=0` restores the previous rules.
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;

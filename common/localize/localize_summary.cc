@@ -9,9 +9,8 @@ std::string LocalizeSummary::BriefReport() const {
   for (const auto& [reason, n] : frames_skipped) skipped += n;
   return absl::StrFormat(
       "frames %d/%d (skipped %d), scans %d/%d, detections %d (%d with points), tracks %d, "
-      "merged by re-id %d, fragments joined %d, dropped by count rule %d, merged by sphere overlap "
-      "%d, fruits %d (sized "
-      "%d, with tree %d), "
+      "merged by re-id %d, fragments joined %d, dropped by count rule %d, "
+      "merged by sphere overlap %d, fruits %d (sized %d, with tree %d), "
       "trees: %s, refinement: %s",
       frames_processed, frames_received, skipped, scans_used, scans_received, detections,
       detections_with_points, tracks, tracks_merged_by_reid, tracks_merged_by_fragment,
