@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -27,6 +26,11 @@ std::vector<MergeCandidate> CandidatePairs(absl::Span<const std::optional<Eigen:
                    [&](int a, int b, double) { return is_short[a] || is_short[b]; });
 }
 
+// Diameter of the disc of the mask's area, pixels.
+double EquivalentDiameterPx(const fusion::Observation& o) {
+  return std::sqrt(4.0 * std::max(0, o.area_px) / M_PI);
+}
+
 }  // namespace
 
 absl::Status FragmentMergeOptions::Validate() const {
@@ -44,7 +48,7 @@ double MedianMaskDiameterPx(absl::Span<const Track> tracks) {
   std::vector<double> d;
   for (const Track& t : tracks) {
     for (const fusion::Observation& o : t.observations) {
-      d.push_back(std::sqrt(4.0 * std::max(0, o.area_px) / M_PI));
+      d.push_back(EquivalentDiameterPx(o));
     }
   }
   if (d.empty()) return 0.0;
@@ -62,7 +66,7 @@ double MeanMaskDiameterPx(const Track& track) {
   if (track.observations.empty()) return 0.0;
   double sum = 0.0;
   for (const fusion::Observation& o : track.observations) {
-    sum += std::sqrt(4.0 * std::max(0, o.area_px) / M_PI);
+    sum += EquivalentDiameterPx(o);
   }
   return sum / static_cast<double>(track.observations.size());
 }
