@@ -156,7 +156,8 @@ absl::Status MergeOverlappingFruits(const LocalizeOptions& options, const Assemb
   for (const sizing::SizeEstimate& size : sizes) diameters.push_back(size.diameter_m);
   ORCHARD_ASSIGN_OR_RETURN(
       const tracking::SphereMergeResult merge,
-      tracking::GroupOverlappingFruits(tracks, positions, diameters, options.sphere_merge));
+      tracking::GroupOverlappingFruits(tracks, positions, diameters, input.camera.fx,
+                                       options.EffectiveSphereMerge()));
   if (merge.merges == 0) return absl::OkStatus();
   std::vector<sizing::SizeEstimate> out_sizes;
   std::vector<Eigen::Vector3d> out_positions;
@@ -280,7 +281,8 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     }
     // After refinement: the two sides' tracks of a fruit start from their own LiDAR caps; the
     // refined positions, triangulated from the masks, agree better.
-    if (options.sphere_merge.max_distance_fraction > 0.0) {
+    if (const tracking::SphereMergeOptions merge = options.EffectiveSphereMerge();
+        merge.max_distance_fraction > 0.0 || merge.max_shared_distance_fraction > 0.0) {
       ORCHARD_RETURN_IF_ERROR(
           MergeOverlappingFruits(options, input, summary, sizes, positions, kept));
     }

@@ -54,12 +54,20 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("count", count.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("refinement", refinement.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("reid", reid.Validate()));
-  ORCHARD_RETURN_IF_ERROR(Prefixed("sphere_merge", sphere_merge.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("sphere_merge", EffectiveSphereMerge().Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("fragment_merge", fragment_merge.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sizing", sizing.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));
   return absl::OkStatus();
+}
+
+tracking::SphereMergeOptions LocalizeOptions::EffectiveSphereMerge() const {
+  tracking::SphereMergeOptions m = sphere_merge;
+  if (m.max_shared_distance_fraction == kAutoSharedDistance) {
+    m.max_shared_distance_fraction = segmentation.backend == "builtin" ? 0.6 : 0.0;
+  }
+  return m;
 }
 
 }  // namespace orchard::localize

@@ -77,6 +77,9 @@ struct PipelineOptions {
   absl::Status Validate() const;
 };
 
+// sphere_merge.max_shared_distance_fraction: chosen by the segmentation backend.
+inline constexpr double kAutoSharedDistance = -1.0;
+
 struct LocalizeOptions {
   segmentation::SegmenterOptions segmentation;
   fusion::PointWindowOptions window;
@@ -128,9 +131,17 @@ struct LocalizeOptions {
   // spheres overlap (refined centres nearer than half the larger diameter) are one fruit. Before
   // refinement the two sides' tracks of a fruit sit on their own LiDAR caps and few merged
   // (tuning season 11 07-04: 7 merges, +3.3 %; after refinement 20, +0.4 %).
+  // Tracks that share frames merge when their centres are nearer than
+  // `max_shared_distance_fraction` x the larger diameter and their masks in those frames span
+  // at most 1.5 diameters (tracking/sphere_merge.h). The built-in segmenter splits a fruit
+  // behind a leaf into pieces tracked side by side (tuning row 101 08-13: 70 duplicates, 69 of
+  // them sharing frames); a per-instance detector (masks from the bag, ONNX) does not, and there
+  // the merge took real neighbours (tuning season 11 08-13 +0.3 -> -1.3 %). So the default, -1,
+  // means 0.6 with the built-in backend and 0 (never) otherwise.
   tracking::SphereMergeOptions sphere_merge = [] {
     tracking::SphereMergeOptions m;
     m.max_distance_fraction = 0.5;
+    m.max_shared_distance_fraction = kAutoSharedDistance;
     return m;
   }();
   // (ours) Between re-identification and the count rule, in a session whose median mask is at
@@ -155,6 +166,8 @@ struct LocalizeOptions {
   PipelineOptions pipeline;
 
   absl::Status Validate() const;
+  // `sphere_merge` with the automatic shared-frame gate resolved for `segmentation.backend`.
+  tracking::SphereMergeOptions EffectiveSphereMerge() const;
 };
 
 }  // namespace orchard::localize

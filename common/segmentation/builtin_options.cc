@@ -20,6 +20,9 @@ absl::Status BuiltinOptions::Validate() const {
       !level(grow_min_saturation)) {
     return absl::InvalidArgumentError("builtin saturations and min_value must be in [0, 255]");
   }
+  if (morph_size < 1 || morph_size % 2 == 0 || morph_size > 15) {
+    return absl::InvalidArgumentError("builtin morph_size must be an odd number in [1, 15]");
+  }
   if (!(min_radius_px > 0.0))
     return absl::InvalidArgumentError("builtin min_radius_px must be > 0");
   if (!(peak_merge_ratio >= 0.0 && peak_merge_ratio <= 2.0)) {

@@ -7,8 +7,10 @@ namespace orchard::segmentation {
 // The weight-free colour/shape segmenter's knobs. Hues are OpenCV's 0-180 scale; saturation and
 // value 0-255. Sizes are pixels of the working image (the input scaled by `work_scale`).
 struct BuiltinOptions {
-  // The input is processed at this scale (1 = full size); masks come back at full size.
-  double work_scale = 0.5;
+  // The input is processed at this scale (1 = full size); masks come back at full size. At 0.5
+  // green fruit of 2-3 cm at 1.5 m (radius 3-5 px in a 979 x 819 image) vanished: tuning row
+  // 101, 06-12 per-image recall 0.20 at 0.5, 0.62 at 1; job count error -90 % -> -31 %.
+  double work_scale = 1.0;
 
   // Red fruit: hue in [red_hue_low, 180) or [0, red_hue_high], saturation >= red_min_saturation.
   int red_hue_low = 165;
@@ -35,6 +37,9 @@ struct BuiltinOptions {
   int max_mean_hue_margin = -2;
 
   int min_value = 40;  // darker pixels are no fruit (deep shadow)
+
+  // The fruit-colour mask is opened and closed with a cross of this odd size (work pixels).
+  int morph_size = 3;
 
   // Shape: a fruit is a disc of radius >= min_radius_px; touching fruits are split at the
   // distance-transform peaks (peaks nearer than peak_merge_ratio x the larger radius merge).

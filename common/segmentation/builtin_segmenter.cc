@@ -44,14 +44,10 @@ Shading MeasureShading(const cv::Mat& value, const cv::Mat& mask) {
   return {(p90 - p10) / median, (v.back() - p50) / median};
 }
 
-}  // namespace
-
-absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& bgr) const {
-  if (bgr.empty() || bgr.type() != CV_8UC3) {
-    return absl::InvalidArgumentError("the builtin backend needs a CV_8UC3 BGR image");
-  }
-  const BuiltinOptions& o = options_;
-  const double s = o.work_scale;
+// One pass at scale `s`: fruit-colour blobs split into discs of at least `min_radius` working
+// pixels, filtered by shape, colour and shading, returned at full size.
+std::vector<Instance> SegmentAtScale(const cv::Mat& bgr, const BuiltinOptions& o, double s,
+                                     double min_radius, int min_area_px) {
   cv::Mat work = bgr;
   if (s < 1.0) cv::resize(bgr, work, cv::Size(), s, s, cv::INTER_AREA);
 
@@ -59,7 +55,8 @@ absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& b
   int green_high = 0;
   const cv::Mat classes = FruitColourClasses(work, o, hsv, green_high);
   cv::Mat fruit = classes > 0;
-  const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
+  const cv::Mat cross =
+      cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(o.morph_size, o.morph_size));
   cv::morphologyEx(fruit, fruit, cv::MORPH_OPEN, cross);
   cv::morphologyEx(fruit, fruit, cv::MORPH_CLOSE, cross);
   cv::Mat value;
@@ -67,7 +64,7 @@ absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& b
 
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(fruit, labels, stats, centroids, 8, CV_32S);
-  const double min_work_area = std::max(4.0, min_area_px_ * s * s);
+  const double min_work_area = std::max(4.0, min_area_px * s * s);
   const cv::Rect full_image(0, 0, bgr.cols, bgr.rows);
   std::vector<Instance> out;
   for (int c = 1; c < count; ++c) {
@@ -76,8 +73,7 @@ absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& b
                        stats.at<int>(c, cv::CC_STAT_WIDTH), stats.at<int>(c, cv::CC_STAT_HEIGHT));
     const cv::Mat blob = FillHoles(labels(box) == c);
     cv::Mat parts;
-    const std::vector<Disc> discs =
-        SplitIntoDiscs(blob, o.min_radius_px, o.peak_merge_ratio, parts);
+    const std::vector<Disc> discs = SplitIntoDiscs(blob, min_radius, o.peak_merge_ratio, parts);
     for (size_t d = 0; d < discs.size(); ++d) {
       const cv::Mat part = parts == static_cast<int>(d) + 1;
       const int area = cv::countNonZero(part);
@@ -118,14 +114,25 @@ absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& b
       cv::Mat full_mask;
       cv::resize(part(local), full_mask, full_box.size(), 0, 0, cv::INTER_LINEAR);
       full_mask = full_mask > 127;
-      std::optional<Instance> inst = TightInstance(full_mask, full_box.tl(), min_area_px_);
+      std::optional<Instance> inst = TightInstance(full_mask, full_box.tl(), min_area_px);
       if (!inst) continue;
       inst->score =
           static_cast<float>(std::clamp(0.5 * fill + 0.5 * std::min(1.0, sphere), 0.0, 1.0));
-      inst->label = static_cast<int>(out.size()) + 1;
       out.push_back(std::move(*inst));
     }
   }
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& bgr) const {
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    return absl::InvalidArgumentError("the builtin backend needs a CV_8UC3 BGR image");
+  }
+  const BuiltinOptions& o = options_;
+  std::vector<Instance> out = SegmentAtScale(bgr, o, o.work_scale, o.min_radius_px, min_area_px_);
+  for (size_t i = 0; i < out.size(); ++i) out[i].label = static_cast<int>(i) + 1;
   return out;
 }
 

@@ -27,19 +27,48 @@ std::vector<MergeCandidate> CandidatePairs(absl::Span<const Eigen::Vector3d> cen
   });
 }
 
+// Whether, in most frames both tracks see, their two masks together span at most
+// `max_span_m` at the masks' depth (frames without depth are left out).
+bool CompactInSharedFrames(const Track& a, const Track& b, double focal_px, double max_span_m) {
+  int compact = 0, wide = 0;
+  size_t j = 0;
+  for (const fusion::Observation& x : a.observations) {
+    while (j < b.observations.size() && b.observations[j].frame < x.frame) ++j;
+    for (size_t k = j; k < b.observations.size() && b.observations[k].frame == x.frame; ++k) {
+      const fusion::Observation& y = b.observations[k];
+      const double depth = std::max(x.depth_m, y.depth_m);
+      if (!(depth > 0.0)) continue;
+      const cv::Rect both = x.box | y.box;
+      const double span_m = std::max(both.width, both.height) * depth / focal_px;
+      ++(span_m <= max_span_m ? compact : wide);
+    }
+  }
+  return compact > 0 && compact >= wide;
+}
+
 }  // namespace
 
 absl::Status SphereMergeOptions::Validate() const {
   if (!(max_distance_fraction >= 0.0 && max_distance_fraction <= 1.0)) {
     return absl::InvalidArgumentError("sphere merge max_distance_fraction must be in [0, 1]");
   }
+  if (!(max_shared_distance_fraction >= 0.0 && max_shared_distance_fraction <= 1.0)) {
+    return absl::InvalidArgumentError(
+        "sphere merge max_shared_distance_fraction must be in [0, 1]");
+  }
+  if (!(max_shared_span_fraction > 0.0)) {
+    return absl::InvalidArgumentError("sphere merge max_shared_span_fraction must be > 0");
+  }
   return absl::OkStatus();
 }
 
 absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
     absl::Span<const Track> tracks, absl::Span<const Eigen::Vector3d> centers,
-    absl::Span<const std::optional<double>> diameters_m, const SphereMergeOptions& options) {
+    absl::Span<const std::optional<double>> diameters_m, double focal_px,
+    const SphereMergeOptions& options) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (!(focal_px > 0.0))
+    return absl::InvalidArgumentError("sphere merge: focal length must be > 0");
   if (centers.size() != tracks.size() || diameters_m.size() != tracks.size()) {
     return absl::InvalidArgumentError(absl::StrCat("sphere merge: ", tracks.size(), " tracks, ",
                                                    centers.size(), " centres, ", diameters_m.size(),
@@ -52,17 +81,28 @@ absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
   for (int i = 0; i < n; ++i) frames[i] = FrameSet(tracks[i]);
 
   SphereMergeResult result;
-  if (options.max_distance_fraction > 0.0) {
-    for (const MergeCandidate& c :
-         CandidatePairs(centers, diameters_m, options.max_distance_fraction)) {
+  const double reach =
+      std::max(options.max_distance_fraction, options.max_shared_distance_fraction);
+  if (reach > 0.0) {
+    for (const MergeCandidate& c : CandidatePairs(centers, diameters_m, reach)) {
       const int ra = MergeRoot(parent, c.a), rb = MergeRoot(parent, c.b);
       if (ra == rb) continue;
-      if (!DisjointFrames(frames[ra], frames[rb])) {
-        ++result.merges_blocked_by_frames;
+      const double diameter = std::max(*diameters_m[c.a], *diameters_m[c.b]);
+      const bool disjoint = DisjointFrames(frames[ra], frames[rb]);
+      const bool allowed =
+          disjoint ? c.distance < options.max_distance_fraction * diameter
+                   : c.distance < options.max_shared_distance_fraction * diameter &&
+                         CompactInSharedFrames(tracks[c.a], tracks[c.b], focal_px,
+                                               options.max_shared_span_fraction * diameter);
+      if (!allowed) {
+        if (!disjoint && c.distance < options.max_distance_fraction * diameter) {
+          ++result.merges_blocked_by_frames;
+        }
         continue;
       }
       JoinRoots(parent, frames, ra, rb);
       ++result.merges;
+      if (!disjoint) ++result.merges_with_shared_frames;
     }
   }
   result.groups = MergeGroups(parent);

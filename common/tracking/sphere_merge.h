@@ -5,8 +5,11 @@
 // larger diameter are one fruit. These are mostly the passes on the two sides of a row that
 // re-identification left apart: when the passes disagree by a few centimetres, the footprints
 // of a small fruit miss each other while its centres still agree. Pairs merge closest first
-// with a union-find; a merge whose groups share a frame is refused. Tracks without a diameter
-// never merge.
+// with a union-find; a merge whose groups share a frame is refused unless the centres are nearer
+// than `max_shared_distance_fraction` x the larger diameter and, in most shared frames, the two
+// masks together span at most `max_shared_span_fraction` x that diameter at their depth: pieces
+// of one fruit that the segmenter split in the same frames lie inside one fruit's disc, two
+// fruits side by side span two. Tracks without a diameter never merge.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -23,6 +26,10 @@ namespace orchard::tracking {
 
 struct SphereMergeOptions {
   double max_distance_fraction = 0.0;  // 0: off
+  // Pairs this close merge even when their frames overlap (0: never; at most 1) if their masks
+  // in the shared frames are compact (see above).
+  double max_shared_distance_fraction = 0.0;
+  double max_shared_span_fraction = 1.5;
 
   absl::Status Validate() const;
 };
@@ -33,10 +40,13 @@ struct SphereMergeResult {
   std::vector<std::vector<int>> groups;
   int64_t merges = 0;
   int64_t merges_blocked_by_frames = 0;
+  int64_t merges_with_shared_frames = 0;  // included in `merges`
 };
 
+// `focal_px`: the camera's focal length in pixels, for the span of masks in shared frames.
 absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
     absl::Span<const Track> tracks, absl::Span<const Eigen::Vector3d> centers,
-    absl::Span<const std::optional<double>> diameters_m, const SphereMergeOptions& options);
+    absl::Span<const std::optional<double>> diameters_m, double focal_px,
+    const SphereMergeOptions& options);
 
 }  // namespace orchard::tracking

@@ -346,6 +346,7 @@ int main(int argc, char** argv) {
   eval->add_option("--green-min-saturation", b.green_min_saturation);
   eval->add_option("--red-min-saturation", b.red_min_saturation);
   eval->add_option("--min-value", b.min_value);
+  eval->add_option("--morph-size", b.morph_size);
   eval->add_option("--hue-margin", b.max_mean_hue_margin);
   eval->add_option("--grow-s", b.grow_min_saturation);
   eval->add_option("--grow-hue", b.grow_hue_margin);

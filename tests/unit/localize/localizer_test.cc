@@ -128,6 +128,26 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["reid.max_distance_m"], 0.20);
 }
 
+TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
+  LocalizeOptions o;
+  EXPECT_EQ(OptionsToJson(o)["sphere_merge.max_shared_distance_fraction"], kAutoSharedDistance);
+  o.segmentation.backend = "builtin";
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.6);
+  o.segmentation.backend = "masks";
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.0);
+  ASSERT_TRUE(ApplyOptionsJson({{"sphere_merge.max_shared_distance_fraction", 0.4},
+                                {"segmentation.builtin.work_scale", 0.5}},
+                               &o)
+                  .ok());
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(o.segmentation.builtin.work_scale, 0.5);
+  EXPECT_EQ(ApplyOptionsJson({{"sphere_merge.max_shared_distance_fraction", -0.5}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+  o.segmentation.backend = "builtin";
+  EXPECT_EQ(ApplyOptionsJson({{"segmentation.builtin.morph_size", 4}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(OptionsTableTest, UnknownKeysAndWrongTypesNameTheKey) {
   LocalizeOptions o;
   absl::Status s = ApplyOptionsJson({{"fusion.depth_gatin", true}}, &o);

@@ -29,7 +29,7 @@ cv::Mat Leaves(cv::Size size, unsigned seed) {
                 cv::FILLED);
   }
   cv::Mat noise(size, CV_8UC3);
-  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(4));
+  cv::RNG(seed).fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(4));
   cv::Mat noisy;
   cv::add(image, noise, noisy, cv::noArray(), CV_8UC3);
   return noisy;
@@ -97,6 +97,33 @@ TEST(BuiltinSegmenter, FindsRedAndYellowGreenFruitOnLeaves) {
     EXPECT_GT(inst.score, 0.0f);
     EXPECT_LE(inst.score, 1.0f);
   }
+}
+
+TEST(BuiltinSegmenter, FindsSmallGreenFruitAtFullScale) {
+  cv::Mat image = Leaves(cv::Size(300, 200), 6);
+  constexpr int kRadius = 5;  // a 2.5 cm fruit at 1.5 m in the simulator's camera
+  const std::vector<cv::Point> centres = {{60, 50}, {150, 120}, {240, 70}};
+  for (const cv::Point& c : centres) DrawFruit(image, c, kRadius, cv::Vec3d(70, 190, 170));
+  absl::StatusOr<std::vector<Instance>> found = Segmenter().Segment(image);
+  ASSERT_TRUE(found.ok()) << found.status();
+  for (const cv::Point& c : centres) {
+    double iou = 0.0;
+    EXPECT_NE(Best(*found, c, kRadius, image.size(), iou), nullptr) << c;
+    EXPECT_GE(iou, 0.5) << c;
+  }
+  // At half scale its radius is 2.5 px, at min_radius_px, and some are lost: the reason for
+  // the default.
+  BuiltinOptions half;
+  half.work_scale = 0.5;
+  found = BuiltinSegmenter(half, 12).Segment(image);
+  ASSERT_TRUE(found.ok());
+  int matched = 0;
+  for (const cv::Point& c : centres) {
+    double iou = 0.0;
+    Best(*found, c, kRadius, image.size(), iou);
+    matched += iou >= 0.5;
+  }
+  EXPECT_LT(matched, static_cast<int>(centres.size()));
 }
 
 TEST(BuiltinSegmenter, PlainLeavesGiveNothing) {

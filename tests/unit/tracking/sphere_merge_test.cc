@@ -7,6 +7,8 @@
 namespace orchard::tracking {
 namespace {
 
+constexpr double kFocal = 500.0;
+
 struct Scene {
   std::vector<Track> tracks;
   std::vector<Eigen::Vector3d> centers;
@@ -33,7 +35,7 @@ TEST(SphereMergeTest, MergesOverlappingSpheresWithDisjointFrames) {
   SphereMergeOptions options;
   options.max_distance_fraction = 0.6;
   absl::StatusOr<SphereMergeResult> result =
-      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options);
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
   ASSERT_TRUE(result.ok()) << result.status();
   const std::vector<std::vector<int>> expected = {{0, 1}, {2}, {3}, {4}};
   EXPECT_EQ(result->groups, expected);
@@ -42,9 +44,57 @@ TEST(SphereMergeTest, MergesOverlappingSpheresWithDisjointFrames) {
   EXPECT_EQ(result->merges_blocked_by_frames, 2);
 
   options.max_distance_fraction = 0.0;
-  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options);
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(result->groups.size(), scene.tracks.size());
+  EXPECT_EQ(result->merges, 0);
+}
+
+// Every observation of `track` with this mask box at this depth.
+Track WithMask(Track track, cv::Rect box, double depth_m) {
+  for (fusion::Observation& o : track.observations) {
+    o.box = box;
+    o.depth_m = depth_m;
+  }
+  return track;
+}
+
+TEST(SphereMergeTest, MergesSplitPiecesOfOneFruitInSharedFramesOnlyWhenCloseAndCompact) {
+  Scene scene;
+  // 0 and 1: two halves of one 5 cm fruit (25 px at 1 m) in the same frames, 1 cm apart.
+  scene.Add(WithMask(TrackOver(5, 0, 6), {100, 100, 14, 25}, 1.0), {0.0, 0.0, 0.0}, 0.05);
+  scene.Add(WithMask(TrackOver(6, 2, 8), {111, 100, 14, 25}, 1.0), {0.01, 0.0, 0.0}, 0.05);
+  // 2: a touching neighbour in the same frames, 2 cm off after estimation error, its mask
+  // beside theirs: together they span two fruits.
+  scene.Add(WithMask(TrackOver(7, 0, 8), {125, 100, 25, 25}, 1.0), {0.0, 0.02, 0.0}, 0.05);
+
+  SphereMergeOptions options;
+  options.max_distance_fraction = 0.5;
+  absl::StatusOr<SphereMergeResult> result =
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->merges, 0);
+  EXPECT_EQ(result->merges_blocked_by_frames, 3);
+
+  options.max_shared_distance_fraction = 0.6;
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  const std::vector<std::vector<int>> expected = {{0, 1}, {2}};
+  EXPECT_EQ(result->groups, expected);
+  EXPECT_EQ(result->merges, 1);
+  EXPECT_EQ(result->merges_with_shared_frames, 1);
+  EXPECT_EQ(result->merges_blocked_by_frames, 2);
+
+  // The shared gate alone (the disjoint one off) still joins the split pieces.
+  options.max_distance_fraction = 0.0;
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->groups, expected);
+
+  // Without depth the span is unknown and nothing merges.
+  for (Track& t : scene.tracks) t = WithMask(std::move(t), t.observations[0].box, 0.0);
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok());
   EXPECT_EQ(result->merges, 0);
 }
 
@@ -53,10 +103,18 @@ TEST(SphereMergeTest, RejectsBadInput) {
   scene.Add(TrackOver(1, 0, 1), {0.0, 0.0, 0.0}, 0.05);
   SphereMergeOptions options;
   options.max_distance_fraction = 1.5;
-  EXPECT_FALSE(GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options).ok());
+  EXPECT_FALSE(
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options).ok());
   options.max_distance_fraction = 0.5;
+  options.max_shared_distance_fraction = -0.1;
+  EXPECT_FALSE(
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options).ok());
+  options.max_shared_distance_fraction = 0.0;
+  EXPECT_FALSE(
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, 0.0, options).ok());
   scene.centers.clear();
-  EXPECT_FALSE(GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, options).ok());
+  EXPECT_FALSE(
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options).ok());
 }
 
 TEST(SphereMergeTest, MergedTrackIsFrameSortedWithTheSmallestId) {
