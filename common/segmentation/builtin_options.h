@@ -44,7 +44,9 @@ struct BuiltinOptions {
   // Shape: a fruit is a disc of radius >= min_radius_px; touching fruits are split at the
   // distance-transform peaks (peaks nearer than peak_merge_ratio x the larger radius merge).
   double min_radius_px = 2.5;
-  double peak_merge_ratio = 1.0;
+  // At full scale a fruit behind leaves has peaks about one radius apart: 1.0 split it (tuning
+  // row 101 08-13 per-image precision 0.41, job +11.0 %); 1.5 gives 0.56 and +4.8 %.
+  double peak_merge_ratio = 1.5;
   // Kept only when area / (pi r^2) of the instance's own peak radius r is at most this (a long
   // thin strip of fruit colour is an edge, not a fruit) and the fill of its bounding circle is
   // at least min_circle_fill.
