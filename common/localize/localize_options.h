@@ -146,17 +146,21 @@ struct LocalizeOptions {
   }();
   // (ours) Between re-identification and the count rule, in a session whose median mask is at
   // most 12 px across, short tracks with masks at most 10 px across join the nearest track
-  // within 5 cm (tracking/fragment_merge.h); with count.min_total_frames (applied only where
+  // within 10 cm (tracking/fragment_merge.h); with count.min_total_frames (applied only where
   // the merge runs) the joined frames count. Small fruit seen for two frames from each
   // side of a row, its footprints a few pixels wide and centimetres apart, was dropped piece by
   // piece. Chosen on the tuning seeds with the sphere merge (mean absolute session error over
   // row 101 and season 11: 6.3 -> 3.9 %; season 11 05-24 -18.3 -> -12.4 %). Without the session
   // gate larger fruit overcounted (row 101 07-04 +5.2 %, gated +1.4 %; row 403 at 10 Hz +7.0 %,
   // gated +1.2 %). `--param fragment_merge.max_distance_m=0 --param count.min_total_frames=0
-  // --param sphere_merge.max_distance_fraction=0` restores the previous rules.
+  // --param sphere_merge.max_distance_fraction=0` restores the previous rules. The reach went
+  // from 5 to 10 cm a round later: the pieces of a 1.5 cm fruit seen from the two sides scatter
+  // that far (tuning season 11: misses + duplicates + false positives 304 -> 260 over the five
+  // sessions, 05-24 -12.4 -> -10.0 %, 07-04 +0.4 -> +2.9 %; 7 cm: 05-24 -11.8 %; 15 cm: -7.8 %
+  // with 3 more false positives).
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;
-    f.max_distance_m = 0.05;
+    f.max_distance_m = 0.10;
     f.max_mask_px = 10.0;
     f.max_session_mask_px = 12.0;
     return f;
