@@ -205,24 +205,25 @@ absl::StatusOr<SessionMatch> MatchSession(const TruthSession& truth,
       absl::StatusOr<Matching> refined =
           AssignWithinGate(refined_positions, truths, options.gate_m);
       if (!refined.ok()) return refined.status();
-      // The matching with more pairs within half the gate wins (an offset keeps pairs at the
-      // gate's edge, not in its core); equal cores: more pairs, then the smaller mean distance.
-      const auto core = [&](const Matching& m, const std::vector<Eigen::Vector3d>& positions) {
-        int n = 0;
+      // The matching with the smaller median distance wins if it keeps 95 % of the pairs (an
+      // offset keeps pairs at the gate's edge; a count of pairs within half the gate kept a
+      // 2.6 cm offset for one such pair); equal medians: more pairs.
+      const auto median = [&](const Matching& m, const std::vector<Eigen::Vector3d>& positions) {
+        std::vector<double> d;
         for (size_t e = 0; e < positions.size(); ++e) {
           const int t = m.truth_of_estimate[e];
-          if (t >= 0 && (positions[e] - truths[t]).norm() <= 0.5 * options.gate_m) ++n;
+          if (t >= 0) d.push_back((positions[e] - truths[t]).norm());
         }
-        return n;
+        if (d.empty()) return std::numeric_limits<double>::infinity();
+        std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+        return d[d.size() / 2];
       };
-      const auto mean = [](const Matching& m) {
-        return m.matched > 0 ? m.summed_distance_m / m.matched : 0.0;
-      };
-      const int refined_core = core(*refined, refined_positions);
-      const int chosen_core = core(chosen, chosen_positions);
-      const bool better = refined_core != chosen_core          ? refined_core > chosen_core
-                          : refined->matched != chosen.matched ? refined->matched > chosen.matched
-                                                               : mean(*refined) <= mean(chosen);
+      const double refined_median = median(*refined, refined_positions);
+      const double chosen_median = median(chosen, chosen_positions);
+      const bool keeps = refined->matched >= 0.95 * chosen.matched;
+      const bool better =
+          keeps && (refined_median != chosen_median ? refined_median < chosen_median
+                                                    : refined->matched >= chosen.matched);
       if (better) {  // step (d)
         report.refined = true;
         report.correction = *correction;

@@ -19,10 +19,10 @@
 //      on Euclidean distance, pairs farther than `gate_m` forbidden: the most pairs, then the
 //      least summed distance. It is solved on each connected component of the gate graph
 //      separately (exactly the same optimum, much faster);
-//  (d) the refined correction is kept if its matching has more pairs within half the gate than
-//      the matching of step (a) alone (equal: more pairs, then no larger mean distance);
+//  (d) the refined correction is kept if its matching keeps at least 95 % of the pairs of step
+//      (a)'s matching and has a smaller median distance (equal medians: no fewer pairs);
 //      otherwise the correction is the identity. A start-pose offset keeps pairs at the gate's
-//      edge, not in its core, so it is not kept for their sake.
+//      edge, so it is not kept for their sake.
 // True fruits of every kind are candidates (observable or not): an estimate of a fruit that a
 // human would not count is still a correct fruit.
 

@@ -86,12 +86,13 @@ TEST(FruitMatchingTest, RefinementKeepsTheBetterMatching) {
   EXPECT_EQ(refined->matched_without_refinement, 3);
 }
 
-// 200 fruits on a grid, every estimate 6 cm off in x (a start-pose error).
-void OffsetGrid(std::vector<Eigen::Vector3d>* truths, std::vector<Eigen::Vector3d>* estimates) {
+// 200 fruits on a grid, every estimate `offset_m` off in x (a start-pose error).
+void OffsetGrid(std::vector<Eigen::Vector3d>* truths, std::vector<Eigen::Vector3d>* estimates,
+                double offset_m = 0.06) {
   for (int i = 0; i < 20; ++i) {
     for (int k = 0; k < 10; ++k) {
       truths->emplace_back(0.5 * i, 0.1 * (k % 3), 0.5 * k);
-      estimates->push_back(truths->back() + Eigen::Vector3d(0.06, 0, 0));
+      estimates->push_back(truths->back() + Eigen::Vector3d(offset_m, 0, 0));
     }
   }
 }
@@ -115,7 +116,7 @@ TEST(FruitMatchingTest, RefinementMayLoseOneEdgePairToRemoveAnOffset) {
 
 TEST(FruitMatchingTest, AnOffsetIsRemovedEvenWhenSeveralEdgePairsAreLost) {
   // As above with 6 of 200 estimates (3 %) on the wrong side of their fruits: the offset still
-  // goes, as the refined matching has more pairs in the gate's core (within 5 cm).
+  // goes: the refined matching keeps 97 % of the pairs with a smaller median distance.
   std::vector<Eigen::Vector3d> truths, estimates;
   OffsetGrid(&truths, &estimates);
   for (int i : {7, 33, 68, 101, 150, 188}) estimates[i] = truths[i] + Eigen::Vector3d(-0.05, 0, 0);
@@ -126,6 +127,20 @@ TEST(FruitMatchingTest, AnOffsetIsRemovedEvenWhenSeveralEdgePairsAreLost) {
   EXPECT_TRUE(m->refined);
   EXPECT_EQ(m->matched, 194);
   EXPECT_NEAR(m->correction.translation().x(), -0.06, 0.005);
+}
+
+TEST(FruitMatchingTest, ASmallOffsetGoesThoughOnePairLeavesTheGatesCore) {
+  // Every estimate 2.6 cm off; one 3 cm on the other side of its fruit, 5.6 cm away once the
+  // offset is removed: within the gate, outside its core (half the gate).
+  std::vector<Eigen::Vector3d> truths, estimates;
+  OffsetGrid(&truths, &estimates, 0.026);
+  estimates[7] = truths[7] + Eigen::Vector3d(-0.03, 0, 0);
+  const absl::StatusOr<SessionMatch> m =
+      MatchSession(Truths(truths), Estimates(estimates), MatchOptions());
+  ASSERT_TRUE(m.ok());
+  EXPECT_TRUE(m->refined);
+  EXPECT_EQ(m->matched, 200);
+  EXPECT_NEAR(m->correction.translation().x(), -0.026, 0.003);
 }
 
 TEST(FruitMatchingTest, ComponentsMatchTheWholeProblem) {
