@@ -205,9 +205,9 @@ absl::StatusOr<SessionMatch> MatchSession(const TruthSession& truth,
       absl::StatusOr<Matching> refined =
           AssignWithinGate(refined_positions, truths, options.gate_m);
       if (!refined.ok()) return refined.status();
-      // The matching with the smaller median distance wins if it keeps 95 % of the pairs (an
-      // offset keeps pairs at the gate's edge; a count of pairs within half the gate kept a
-      // 2.6 cm offset for one such pair); equal medians: more pairs.
+      // A matching with fewer than 95 % of the other's pairs loses; otherwise the smaller median
+      // distance wins (an offset keeps pairs at the gate's edge; a count of pairs within half
+      // the gate kept a 2.6 cm offset for one such pair); equal medians: more pairs.
       const auto median = [&](const Matching& m, const std::vector<Eigen::Vector3d>& positions) {
         std::vector<double> d;
         for (size_t e = 0; e < positions.size(); ++e) {
@@ -220,10 +220,10 @@ absl::StatusOr<SessionMatch> MatchSession(const TruthSession& truth,
       };
       const double refined_median = median(*refined, refined_positions);
       const double chosen_median = median(chosen, chosen_positions);
-      const bool keeps = refined->matched >= 0.95 * chosen.matched;
-      const bool better =
-          keeps && (refined_median != chosen_median ? refined_median < chosen_median
-                                                    : refined->matched >= chosen.matched);
+      const bool better = refined->matched < 0.95 * chosen.matched   ? false
+                          : chosen.matched < 0.95 * refined->matched ? true
+                          : refined_median != chosen_median ? refined_median < chosen_median
+                                                            : refined->matched >= chosen.matched;
       if (better) {  // step (d)
         report.refined = true;
         report.correction = *correction;

@@ -19,9 +19,9 @@
 //      on Euclidean distance, pairs farther than `gate_m` forbidden: the most pairs, then the
 //      least summed distance. It is solved on each connected component of the gate graph
 //      separately (exactly the same optimum, much faster);
-//  (d) the refined correction is kept if its matching keeps at least 95 % of the pairs of step
-//      (a)'s matching and has a smaller median distance (equal medians: no fewer pairs);
-//      otherwise the correction is the identity. A start-pose offset keeps pairs at the gate's
+//  (d) the refined correction is kept if its matching has the smaller median distance, unless
+//      either matching has fewer than 95 % of the other's pairs (then the one with more pairs;
+//      equal medians: no fewer pairs); otherwise the correction is the identity. A start-pose offset keeps pairs at the gate's
 //      edge, so it is not kept for their sake.
 // True fruits of every kind are candidates (observable or not): an estimate of a fruit that a
 // human would not count is still a correct fruit.
