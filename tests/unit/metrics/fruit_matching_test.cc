@@ -143,6 +143,27 @@ TEST(FruitMatchingTest, ASmallOffsetGoesThoughOnePairLeavesTheGatesCore) {
   EXPECT_NEAR(m->correction.translation().x(), -0.026, 0.003);
 }
 
+TEST(FruitMatchingTest, ManyMorePairsWinOverASmallerMedian) {
+  // 20 of 200 estimates sit on their fruits; the other 180 are 12 cm off (past the gate) with
+  // +-3 cm of scatter. The correction matches the 180 at a median of a few centimetres: it is
+  // kept although the 20 alone had a median of 0.
+  std::vector<Eigen::Vector3d> truths, estimates;
+  OffsetGrid(&truths, &estimates, 0.12);
+  for (size_t i = 0; i < estimates.size(); ++i) {
+    if (i % 10 == 0) {
+      estimates[i] = truths[i];
+    } else {
+      estimates[i].z() += 0.03 * (static_cast<int>(i % 3) - 1);
+    }
+  }
+  const absl::StatusOr<SessionMatch> m =
+      MatchSession(Truths(truths), Estimates(estimates), MatchOptions());
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(m->matched_without_refinement, 20);
+  EXPECT_TRUE(m->refined);
+  EXPECT_GE(m->matched, 180);
+}
+
 TEST(FruitMatchingTest, ComponentsMatchTheWholeProblem) {
   // Many fruits in small clusters: per-component assignment on a big random scene agrees with
   // itself whatever the input order (a cheap check of the component bookkeeping).
