@@ -9,7 +9,7 @@ namespace orchard::segmentation {
 struct BuiltinOptions {
   // The input is processed at this scale (1 = full size); masks come back at full size. At 0.5
   // green fruit of 2-3 cm at 1.5 m (radius 3-5 px in a 979 x 819 image) vanished: tuning row
-  // 101, 06-12 per-image recall 0.20 at 0.5, 0.62 at 1; job count error -90 % -> -31 %.
+  // 101, 06-12 per-image recall 0.20 at 0.5, 0.62 at 1; job count error -90 % -> -30 %.
   double work_scale = 1.0;
 
   // Red fruit: hue in [red_hue_low, 180) or [0, red_hue_high], saturation >= red_min_saturation.
