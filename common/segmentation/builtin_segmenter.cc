@@ -44,10 +44,10 @@ Shading MeasureShading(const cv::Mat& value, const cv::Mat& mask) {
   return {(p90 - p10) / median, (v.back() - p50) / median};
 }
 
-// One pass at scale `s`: fruit-colour blobs split into discs of at least `min_radius` working
-// pixels, filtered by shape, colour and shading, returned at full size.
-std::vector<Instance> SegmentAtScale(const cv::Mat& bgr, const BuiltinOptions& o, double s,
-                                     double min_radius, int min_area_px) {
+// Fruit-colour blobs at the working scale, split into discs, filtered by shape, colour and
+// shading, returned at full size (labels unset).
+std::vector<Instance> FindFruit(const cv::Mat& bgr, const BuiltinOptions& o, int min_area_px) {
+  const double s = o.work_scale;
   cv::Mat work = bgr;
   if (s < 1.0) cv::resize(bgr, work, cv::Size(), s, s, cv::INTER_AREA);
 
@@ -73,7 +73,8 @@ std::vector<Instance> SegmentAtScale(const cv::Mat& bgr, const BuiltinOptions& o
                        stats.at<int>(c, cv::CC_STAT_WIDTH), stats.at<int>(c, cv::CC_STAT_HEIGHT));
     const cv::Mat blob = FillHoles(labels(box) == c);
     cv::Mat parts;
-    const std::vector<Disc> discs = SplitIntoDiscs(blob, min_radius, o.peak_merge_ratio, parts);
+    const std::vector<Disc> discs =
+        SplitIntoDiscs(blob, o.min_radius_px, o.peak_merge_ratio, parts);
     for (size_t d = 0; d < discs.size(); ++d) {
       const cv::Mat part = parts == static_cast<int>(d) + 1;
       const int area = cv::countNonZero(part);
@@ -130,8 +131,7 @@ absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& b
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     return absl::InvalidArgumentError("the builtin backend needs a CV_8UC3 BGR image");
   }
-  const BuiltinOptions& o = options_;
-  std::vector<Instance> out = SegmentAtScale(bgr, o, o.work_scale, o.min_radius_px, min_area_px_);
+  std::vector<Instance> out = FindFruit(bgr, options_, min_area_px_);
   for (size_t i = 0; i < out.size(); ++i) out[i].label = static_cast<int>(i) + 1;
   return out;
 }
