@@ -147,17 +147,17 @@ std::optional<Eigen::Vector3d> PositionOf(const PipelineOptions& options,
 
 // The sphere merge (tracking/sphere_merge.h) on the sized tracks, in place; merged tracks are
 // sized again from all their observations.
-absl::Status MergeOverlappingFruits(const LocalizeOptions& options, const AssemblyInput& input,
-                                    LocalizeSummary& summary,
+absl::Status MergeOverlappingFruits(const LocalizeOptions& options,
+                                    const tracking::SphereMergeOptions& merge_options,
+                                    const AssemblyInput& input, LocalizeSummary& summary,
                                     std::vector<sizing::SizeEstimate>& sizes,
                                     std::vector<Eigen::Vector3d>& positions,
                                     std::vector<tracking::Track>& tracks) {
   std::vector<std::optional<double>> diameters;
   for (const sizing::SizeEstimate& size : sizes) diameters.push_back(size.diameter_m);
-  ORCHARD_ASSIGN_OR_RETURN(
-      const tracking::SphereMergeResult merge,
-      tracking::GroupOverlappingFruits(tracks, positions, diameters, input.camera.fx,
-                                       options.EffectiveSphereMerge()));
+  ORCHARD_ASSIGN_OR_RETURN(const tracking::SphereMergeResult merge,
+                           tracking::GroupOverlappingFruits(tracks, positions, diameters,
+                                                            input.camera.fx, merge_options));
   if (merge.merges == 0) return absl::OkStatus();
   std::vector<sizing::SizeEstimate> out_sizes;
   std::vector<Eigen::Vector3d> out_positions;
@@ -284,7 +284,7 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     if (const tracking::SphereMergeOptions merge = options.EffectiveSphereMerge();
         merge.max_distance_fraction > 0.0 || merge.max_shared_distance_fraction > 0.0) {
       ORCHARD_RETURN_IF_ERROR(
-          MergeOverlappingFruits(options, input, summary, sizes, positions, kept));
+          MergeOverlappingFruits(options, merge, input, summary, sizes, positions, kept));
     }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("trees", 0.8));
