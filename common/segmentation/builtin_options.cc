@@ -34,6 +34,15 @@ absl::Status BuiltinOptions::Validate() const {
   if (!(min_circle_fill >= 0.0 && min_circle_fill <= 1.0)) {
     return absl::InvalidArgumentError("builtin min_circle_fill must be in [0, 1]");
   }
+  if (!(fragment_max_radius_px >= 0.0) || !(fragment_reach >= 0.0) ||
+      !(fragment_size_ratio >= 1.0) || !(fragment_image_ratio >= 0.0)) {
+    return absl::InvalidArgumentError(
+        "builtin fragment_max_radius_px, fragment_reach and fragment_image_ratio must be >= 0, "
+        "fragment_size_ratio >= 1");
+  }
+  if (!(round_min_fill >= 0.0) || !(round_min_shading >= 0.0)) {
+    return absl::InvalidArgumentError("builtin round_min_fill and round_min_shading must be >= 0");
+  }
   if (!(min_shading >= 0.0)) return absl::InvalidArgumentError("builtin min_shading must be >= 0");
   return absl::OkStatus();
 }

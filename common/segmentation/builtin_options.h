@@ -35,6 +35,16 @@ struct BuiltinOptions {
   // An instance's mean hue (reds counted below 0) may pass the band's upper end by at most this:
   // a leaf whose hue sits just above the band leaves noisy pixels inside it.
   int max_mean_hue_margin = -2;
+  // A round, shaded instance (fill >= round_min_fill, sphere evidence >= round_min_shading, see
+  // below) is a fruit whatever its colour class says: it may pass the band's upper end by
+  // round_mean_hue_margin. Leaves that leak into the band are flat and ragged (median fill 0.58,
+  // shading 0.23 against 0.88 and 0.54 for green fruit), so they rarely qualify.
+  int round_mean_hue_margin = 0;
+  double round_min_fill = 0.75;
+  double round_min_shading = 0.4;
+  // A part failing the mean-hue limit is retried once on its pixels within the limit (a fruit
+  // grown together with leaf pixels at the band's edge).
+  bool core_retry = true;
 
   int min_value = 40;  // darker pixels are no fruit (deep shadow)
 
@@ -43,7 +53,21 @@ struct BuiltinOptions {
 
   // Shape: a fruit is a disc of radius >= min_radius_px; touching fruits are split at the
   // distance-transform peaks (peaks nearer than peak_merge_ratio x the larger radius merge).
-  double min_radius_px = 2.5;
+  // 2.5 lost May's 1.5-2 cm fruit (tuning season 11 05-24 per-image recall 0.29, 2.0: 0.51).
+  double min_radius_px = 2.0;
+  // Small discs (radius below fragment_max_radius_px) are pieces of a larger fruit, dropped
+  // (0 disables), when
+  // - their blob has a disc of at least fragment_size_ratio x fragment_max_radius_px: the blob
+  //   is split again without them (a rim or spur of a large fruit),
+  // - their centre lies within fragment_reach x R of a disc of radius R >= fragment_size_ratio x
+  //   their own (a piece showing between leaves), or
+  // - the image has >= 5 candidates whose median radius is >= fragment_image_ratio x their own
+  //   (0 disables; the fruit of one image lie at similar depths).
+  // Tracked on their own they became duplicates: tuning row 403 (10 Hz, 08-13) +16.9 % -> +7.8 %.
+  double fragment_max_radius_px = 2.5;
+  double fragment_reach = 3.0;
+  double fragment_size_ratio = 1.5;
+  double fragment_image_ratio = 2.5;
   // At full scale a fruit behind leaves has peaks about one radius apart: 1.0 split it (tuning
   // row 101 08-13 per-image precision 0.41, job +11.0 %); 1.5 gives 0.56 and +4.8 %.
   double peak_merge_ratio = 1.5;

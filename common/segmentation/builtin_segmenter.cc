@@ -44,86 +44,179 @@ Shading MeasureShading(const cv::Mat& value, const cv::Mat& mask) {
   return {(p90 - p10) / median, (v.back() - p50) / median};
 }
 
-// Fruit-colour blobs at the working scale, split into discs, filtered by shape, colour and
-// shading, returned at full size (labels unset).
-std::vector<Instance> FindFruit(const cv::Mat& bgr, const BuiltinOptions& o, int min_area_px) {
-  const double s = o.work_scale;
-  cv::Mat work = bgr;
-  if (s < 1.0) cv::resize(bgr, work, cv::Size(), s, s, cv::INTER_AREA);
+struct Candidate {
+  Instance instance;
+  cv::Point2f centre;  // the disc's, working pixels
+  float radius = 0.0f;
+};
 
-  cv::Mat hsv;
-  int green_high = 0;
-  const cv::Mat classes = FruitColourClasses(work, o, hsv, green_high);
-  cv::Mat fruit = classes > 0;
-  const cv::Mat cross =
-      cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(o.morph_size, o.morph_size));
-  cv::morphologyEx(fruit, fruit, cv::MORPH_OPEN, cross);
-  cv::morphologyEx(fruit, fruit, cv::MORPH_CLOSE, cross);
-  cv::Mat value;
-  cv::cvtColor(work, value, cv::COLOR_BGR2GRAY);
-
-  cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(fruit, labels, stats, centroids, 8, CV_32S);
-  const double min_work_area = std::max(4.0, min_area_px * s * s);
-  const cv::Rect full_image(0, 0, bgr.cols, bgr.rows);
+// Small discs next to a much larger one are pieces of it seen between leaves; so are small
+// discs in an image whose fruit are mostly much larger (fruit in one image lie at similar
+// depths, so ripe fruit leave no small discs but pieces).
+std::vector<Instance> DropFragments(std::vector<Candidate> candidates, const BuiltinOptions& o) {
+  double median_radius = 0.0;
+  if (candidates.size() >= 5) {
+    std::vector<float> radii;
+    for (const Candidate& c : candidates) radii.push_back(c.radius);
+    std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+    median_radius = radii[radii.size() / 2];
+  }
   std::vector<Instance> out;
-  for (int c = 1; c < count; ++c) {
-    if (stats.at<int>(c, cv::CC_STAT_AREA) < min_work_area) continue;
-    const cv::Rect box(stats.at<int>(c, cv::CC_STAT_LEFT), stats.at<int>(c, cv::CC_STAT_TOP),
-                       stats.at<int>(c, cv::CC_STAT_WIDTH), stats.at<int>(c, cv::CC_STAT_HEIGHT));
-    const cv::Mat blob = FillHoles(labels(box) == c);
+  for (const Candidate& small : candidates) {
+    bool fragment = false;
+    if (small.radius < o.fragment_max_radius_px) {
+      fragment =
+          o.fragment_image_ratio > 0.0 && median_radius >= o.fragment_image_ratio * small.radius;
+      for (size_t i = 0; i < candidates.size() && !fragment; ++i) {
+        const Candidate& big = candidates[i];
+        if (big.radius < o.fragment_size_ratio * small.radius) continue;
+        const cv::Point2f d = small.centre - big.centre;
+        fragment = std::hypot(d.x, d.y) <= o.fragment_reach * big.radius;
+      }
+    }
+    if (!fragment) out.push_back(small.instance);
+  }
+  return out;
+}
+
+// One image's fruit-colour blobs at the working scale, split into discs and filtered by
+// shape, colour and shading; kept discs become candidates at full size.
+class FruitFinder {
+ public:
+  FruitFinder(const cv::Mat& bgr, const BuiltinOptions& o, int min_area_px)
+      : o_(o),
+        scale_(o.work_scale),
+        min_area_px_(min_area_px),
+        min_work_area_(std::max(4.0, min_area_px * o.work_scale * o.work_scale)),
+        full_image_(0, 0, bgr.cols, bgr.rows),
+        cross_(cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(o.morph_size, o.morph_size))) {
+    cv::Mat work = bgr;
+    if (scale_ < 1.0) cv::resize(bgr, work, cv::Size(), scale_, scale_, cv::INTER_AREA);
+    classes_ = FruitColourClasses(work, o, hsv_, green_high_);
+    cv::cvtColor(work, value_, cv::COLOR_BGR2GRAY);
+  }
+
+  std::vector<Candidate> Find() {
+    cv::Mat fruit = classes_ > 0;
+    cv::morphologyEx(fruit, fruit, cv::MORPH_OPEN, cross_);
+    cv::morphologyEx(fruit, fruit, cv::MORPH_CLOSE, cross_);
+    ForEachBlob(fruit, cv::Point(0, 0), /*core=*/false);
+    return std::move(out_);
+  }
+
+ private:
+  // Each connected blob of `mask` (whose top-left lies at `origin` in the working image).
+  void ForEachBlob(const cv::Mat& mask, cv::Point origin, bool core) {
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    for (int c = 1; c < count; ++c) {
+      if (stats.at<int>(c, cv::CC_STAT_AREA) < min_work_area_) continue;
+      const cv::Rect box(stats.at<int>(c, cv::CC_STAT_LEFT), stats.at<int>(c, cv::CC_STAT_TOP),
+                         stats.at<int>(c, cv::CC_STAT_WIDTH), stats.at<int>(c, cv::CC_STAT_HEIGHT));
+      Blob(FillHoles(labels(box) == c), box + origin, core);
+    }
+  }
+
+  void Blob(const cv::Mat& blob, const cv::Rect& box, bool core) {
     cv::Mat parts;
-    const std::vector<Disc> discs =
-        SplitIntoDiscs(blob, o.min_radius_px, o.peak_merge_ratio, parts);
+    std::vector<Disc> discs = SplitIntoDiscs(blob, o_.min_radius_px, o_.peak_merge_ratio, parts);
+    // Small peaks at the rim of a large fruit would claim slivers of it: split again without.
+    float largest = 0.0f, smallest = 1e9f;
+    for (const Disc& d : discs) {
+      largest = std::max(largest, d.radius);
+      smallest = std::min(smallest, d.radius);
+    }
+    if (smallest < o_.fragment_max_radius_px &&
+        largest >= o_.fragment_size_ratio * o_.fragment_max_radius_px) {
+      discs = SplitIntoDiscs(blob, o_.fragment_max_radius_px, o_.peak_merge_ratio, parts);
+    }
     for (size_t d = 0; d < discs.size(); ++d) {
       const cv::Mat part = parts == static_cast<int>(d) + 1;
       const int area = cv::countNonZero(part);
-      if (area < min_work_area) continue;
+      if (area < min_work_area_) continue;
       const double r = discs[d].radius;
-      if (area > o.max_area_to_disc * M_PI * r * r) continue;
+      if (area > o_.max_area_to_disc * M_PI * r * r) continue;
       std::vector<cv::Point> points;
       cv::findNonZero(part, points);
       cv::Point2f centre;
       float enclosing = 0.0f;
       cv::minEnclosingCircle(points, centre, enclosing);
       const double fill = area / (M_PI * std::max(0.5f, enclosing) * std::max(0.5f, enclosing));
-      if (fill < o.min_circle_fill) continue;
-      const Shading shading = MeasureShading(value(box), part);
+      if (fill < o_.min_circle_fill) continue;
+      const Shading shading = MeasureShading(value_(box), part);
       const double sphere = std::max(shading.spread, shading.specular);
       double red = 0.0, hue = 0.0;
       for (const cv::Point& p : points) {
-        red += classes.at<uint8_t>(p + box.tl()) == 1;
-        const int h = hsv.at<cv::Vec3b>(p + box.tl())[0];
-        hue += h >= o.red_hue_low ? h - 180 : h;
+        red += classes_.at<uint8_t>(p + box.tl()) == 1;
+        const int h = hsv_.at<cv::Vec3b>(p + box.tl())[0];
+        hue += h >= o_.red_hue_low ? h - 180 : h;
       }
       red /= points.size();
       hue /= points.size();
-      if (hue > green_high + o.max_mean_hue_margin) continue;
+      const bool round = fill >= o_.round_min_fill && sphere >= o_.round_min_shading;
+      const int hue_margin = round ? o_.round_mean_hue_margin : o_.max_mean_hue_margin;
+      if (hue > green_high_ + hue_margin) {
+        if (!core && o_.core_retry) RetryCore(part, box);
+        continue;
+      }
       const double colour = std::max(red, 1.0 - red);
-      if (sphere < o.min_shading && colour < o.strong_colour) continue;
-
-      // Back to full size: the part's box scaled up, its mask resampled.
-      const cv::Rect local = cv::boundingRect(part);
-      const cv::Rect work_box = local + box.tl();
-      const cv::Rect full_box =
-          cv::Rect(cv::Point(static_cast<int>(std::floor(work_box.x / s)),
-                             static_cast<int>(std::floor(work_box.y / s))),
-                   cv::Point(static_cast<int>(std::ceil(work_box.br().x / s)),
-                             static_cast<int>(std::ceil(work_box.br().y / s)))) &
-          full_image;
-      if (full_box.empty()) continue;
-      cv::Mat full_mask;
-      cv::resize(part(local), full_mask, full_box.size(), 0, 0, cv::INTER_LINEAR);
-      full_mask = full_mask > 127;
-      std::optional<Instance> inst = TightInstance(full_mask, full_box.tl(), min_area_px);
-      if (!inst) continue;
-      inst->score =
-          static_cast<float>(std::clamp(0.5 * fill + 0.5 * std::min(1.0, sphere), 0.0, 1.0));
-      out.push_back(std::move(*inst));
+      if (sphere < o_.min_shading && colour < o_.strong_colour) continue;
+      Keep(part, box, discs[d], fill, sphere);
     }
   }
-  return out;
-}
+
+  // A part too green on average may be a fruit grown together with leaf pixels at the band's
+  // edge: its pixels at most at the mean-hue limit, opened again, are tried once more.
+  void RetryCore(const cv::Mat& part, const cv::Rect& box) {
+    const int limit = green_high_ + o_.max_mean_hue_margin;
+    cv::Mat core = cv::Mat::zeros(part.size(), CV_8UC1);
+    for (int y = 0; y < part.rows; ++y) {
+      const auto* m = part.ptr<uint8_t>(y);
+      const auto* h = hsv_.ptr<cv::Vec3b>(box.y + y) + box.x;
+      const auto* c = classes_.ptr<uint8_t>(box.y + y) + box.x;
+      auto* out = core.ptr<uint8_t>(y);
+      for (int x = 0; x < part.cols; ++x) {
+        out[x] = m[x] && (c[x] == 1 || h[x][0] <= limit) ? 255 : 0;
+      }
+    }
+    cv::morphologyEx(core, core, cv::MORPH_OPEN, cross_);
+    ForEachBlob(core, box.tl(), /*core=*/true);
+  }
+
+  // Back to full size: the part's box scaled up, its mask resampled.
+  void Keep(const cv::Mat& part, const cv::Rect& box, const Disc& disc, double fill,
+            double sphere) {
+    const double s = scale_;
+    const cv::Rect local = cv::boundingRect(part);
+    const cv::Rect work_box = local + box.tl();
+    const cv::Rect full_box =
+        cv::Rect(cv::Point(static_cast<int>(std::floor(work_box.x / s)),
+                           static_cast<int>(std::floor(work_box.y / s))),
+                 cv::Point(static_cast<int>(std::ceil(work_box.br().x / s)),
+                           static_cast<int>(std::ceil(work_box.br().y / s)))) &
+        full_image_;
+    if (full_box.empty()) return;
+    cv::Mat full_mask;
+    cv::resize(part(local), full_mask, full_box.size(), 0, 0, cv::INTER_LINEAR);
+    full_mask = full_mask > 127;
+    std::optional<Instance> inst = TightInstance(full_mask, full_box.tl(), min_area_px_);
+    if (!inst) return;
+    inst->score =
+        static_cast<float>(std::clamp(0.5 * fill + 0.5 * std::min(1.0, sphere), 0.0, 1.0));
+    out_.push_back(
+        {std::move(*inst), cv::Point2f(disc.center) + cv::Point2f(box.tl()), disc.radius});
+  }
+
+  const BuiltinOptions& o_;
+  const double scale_;
+  const int min_area_px_;
+  const double min_work_area_;
+  const cv::Rect full_image_;
+  const cv::Mat cross_;
+  cv::Mat hsv_, classes_, value_;
+  int green_high_ = 0;
+  std::vector<Candidate> out_;
+};
 
 }  // namespace
 
@@ -131,7 +224,8 @@ absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& b
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     return absl::InvalidArgumentError("the builtin backend needs a CV_8UC3 BGR image");
   }
-  std::vector<Instance> out = FindFruit(bgr, options_, min_area_px_);
+  std::vector<Instance> out =
+      DropFragments(FruitFinder(bgr, options_, min_area_px_).Find(), options_);
   for (size_t i = 0; i < out.size(); ++i) out[i].label = static_cast<int>(i) + 1;
   return out;
 }

@@ -148,6 +148,8 @@ void WriteFeatures(std::ofstream& out, const std::string& stem, const cv::Mat& b
 
 struct Score {
   int tp = 0, fp = 0, fn = 0, ignored = 0, frames = 0;
+  int fp_on_fruit = 0;  // false positives lying mostly on fruit: pieces of fruit, merges
+  int fp_piece = 0;     // ... of those, on a fruit that another detection matched
   double ms = 0.0;
   double leaf_hue = 0.0;
 };
@@ -237,10 +239,29 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
     cv::Mat hsv;
     cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
     score.leaf_hue += orchard::segmentation::LeafHue(hsv);
-    for (int m : matched_det) {
+    for (size_t d = 0; d < found->size(); ++d) {
+      const int m = matched_det[d];
       score.tp += m == 1;
       score.ignored += m == 2;
       score.fp += m == 0;
+      if (m != 0) continue;
+      const Instance& inst = (*found)[d];
+      std::map<int, int> on;  // fruit label -> pixels of the detection on it
+      for (int y = 0; y < inst.box.height; ++y) {
+        const auto* m = inst.mask.ptr<uint8_t>(y);
+        const auto* l = labels.ptr<uint16_t>(inst.box.y + y) + inst.box.x;
+        for (int x = 0; x < inst.box.width; ++x) {
+          if (m[x] && l[x]) ++on[l[x]];
+        }
+      }
+      int on_fruit = 0, most = 0, main_fruit = 0;
+      for (const auto& [fruit, n] : on) {
+        on_fruit += n;
+        if (n > most) most = n, main_fruit = fruit;
+      }
+      if (2 * on_fruit < inst.area_px) continue;
+      ++score.fp_on_fruit;
+      score.fp_piece += matched_fruit[main_fruit];
     }
     for (const auto& [fruit, ok] : eligible) score.fn += ok && !matched_fruit[fruit];
     if (features.is_open()) WriteFeatures(features, stem, bgr, *found, matched_det);
@@ -263,13 +284,13 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       cv::imwrite(dump + "/" + fs::path(stem).filename().string() + "_eval.png", overlay);
     }
   }
-  std::printf("%-10s %6s %5s %5s %5s %5s %9s %7s %8s %8s\n", "date", "frames", "tp", "fp", "fn",
-              "ign", "precision", "recall", "cpu_ms", "leaf_hue");
+  std::printf("%-10s %6s %5s %5s %7s %6s %5s %5s %9s %7s %8s %8s\n", "date", "frames", "tp", "fp",
+              "fp_frt", "piece", "fn", "ign", "precision", "recall", "cpu_ms", "leaf_hue");
   for (const auto& [date, s] : scores) {
-    std::printf("%-10s %6d %5d %5d %5d %5d %9.3f %7.3f %8.1f %8.1f\n", date.c_str(), s.frames, s.tp,
-                s.fp, s.fn, s.ignored, s.tp / std::max(1.0, 1.0 * s.tp + s.fp),
-                s.tp / std::max(1.0, 1.0 * s.tp + s.fn), s.ms / std::max(1, s.frames),
-                s.leaf_hue / std::max(1, s.frames));
+    std::printf("%-10s %6d %5d %5d %7d %6d %5d %5d %9.3f %7.3f %8.1f %8.1f\n", date.c_str(),
+                s.frames, s.tp, s.fp, s.fp_on_fruit, s.fp_piece, s.fn, s.ignored,
+                s.tp / std::max(1.0, 1.0 * s.tp + s.fp), s.tp / std::max(1.0, 1.0 * s.tp + s.fn),
+                s.ms / std::max(1, s.frames), s.leaf_hue / std::max(1, s.frames));
   }
   return 0;
 }
@@ -348,6 +369,14 @@ int main(int argc, char** argv) {
   eval->add_option("--min-value", b.min_value);
   eval->add_option("--morph-size", b.morph_size);
   eval->add_option("--hue-margin", b.max_mean_hue_margin);
+  eval->add_option("--round-hue-margin", b.round_mean_hue_margin);
+  eval->add_option("--round-fill", b.round_min_fill);
+  eval->add_option("--round-shading", b.round_min_shading);
+  eval->add_option("--fragment-radius", b.fragment_max_radius_px);
+  eval->add_option("--core-retry", b.core_retry);
+  eval->add_option("--fragment-reach", b.fragment_reach);
+  eval->add_option("--fragment-image-ratio", b.fragment_image_ratio);
+  eval->add_option("--fragment-ratio", b.fragment_size_ratio);
   eval->add_option("--grow-s", b.grow_min_saturation);
   eval->add_option("--grow-hue", b.grow_hue_margin);
   eval->add_option("--min-radius", b.min_radius_px);

@@ -148,6 +148,26 @@ TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
             absl::StatusCode::kInvalidArgument);
 }
 
+TEST(OptionsTableTest, BuiltinShapeKeysAreSetAndValidated) {
+  LocalizeOptions o;
+  o.segmentation.backend = "builtin";
+  ASSERT_TRUE(ApplyOptionsJson({{"segmentation.builtin.round_mean_hue_margin", -2},
+                                {"segmentation.builtin.core_retry", false},
+                                {"segmentation.builtin.fragment_max_radius_px", 0.0}},
+                               &o)
+                  .ok());
+  EXPECT_EQ(o.segmentation.builtin.round_mean_hue_margin, -2);
+  EXPECT_FALSE(o.segmentation.builtin.core_retry);
+  EXPECT_DOUBLE_EQ(o.segmentation.builtin.fragment_max_radius_px, 0.0);
+  const nlohmann::json back = OptionsToJson(o);
+  EXPECT_EQ(back["segmentation.builtin.core_retry"], false);
+  EXPECT_EQ(back["segmentation.builtin.round_mean_hue_margin"], -2);
+  EXPECT_EQ(ApplyOptionsJson({{"segmentation.builtin.fragment_size_ratio", 0.5}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ApplyOptionsJson({{"segmentation.builtin.core_retry", 1.5}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(OptionsTableTest, UnknownKeysAndWrongTypesNameTheKey) {
   LocalizeOptions o;
   absl::Status s = ApplyOptionsJson({{"fusion.depth_gatin", true}}, &o);

@@ -78,6 +78,22 @@ const Instance* Best(const std::vector<Instance>& found, cv::Point centre, int r
 
 BuiltinSegmenter Segmenter() { return BuiltinSegmenter(BuiltinOptions(), 12); }
 
+// Segments `image` and checks the instance count and whether the disc at `centre` is one of
+// the instances (IoU >= 0.5) or is not (IoU < 0.3).
+void ExpectDisc(const BuiltinOptions& options, const cv::Mat& image, cv::Point centre, int radius,
+                bool present, size_t count) {
+  absl::StatusOr<std::vector<Instance>> found = BuiltinSegmenter(options, 12).Segment(image);
+  ASSERT_TRUE(found.ok()) << found.status();
+  double iou = 0.0;
+  Best(*found, centre, radius, image.size(), iou);
+  if (present) {
+    EXPECT_GE(iou, 0.5) << centre;
+  } else {
+    EXPECT_LT(iou, 0.3) << centre;
+  }
+  EXPECT_EQ(found->size(), count);
+}
+
 TEST(BuiltinSegmenter, FindsRedAndYellowGreenFruitOnLeaves) {
   cv::Mat image = Leaves(cv::Size(400, 300), 1);
   const cv::Point red(100, 150), green(280, 120);
@@ -111,7 +127,7 @@ TEST(BuiltinSegmenter, FindsSmallGreenFruitAtFullScale) {
     EXPECT_NE(Best(*found, c, kRadius, image.size(), iou), nullptr) << c;
     EXPECT_GE(iou, 0.5) << c;
   }
-  // At half scale its radius is 2.5 px, at min_radius_px, and some are lost: the reason for
+  // At half scale its radius is 2.5 px and some are lost: the reason for
   // the default.
   BuiltinOptions half;
   half.work_scale = 0.5;
@@ -147,6 +163,79 @@ TEST(BuiltinSegmenter, SplitsTwoTouchingFruits) {
   EXPECT_GE(iou, 0.6);
   EXPECT_NE(Best(*found, cv::Point(157, 104), 19, image.size(), iou), nullptr);
   EXPECT_GE(iou, 0.6);
+}
+
+TEST(BuiltinSegmenter, DropsAPieceBesideABiggerFruitButKeepsALoneSmallOne) {
+  cv::Mat image = Leaves(cv::Size(400, 300), 7);
+  const cv::Point big(120, 150), piece(146, 150), lone(320, 80);
+  DrawFruit(image, big, 15, cv::Vec3d(40, 35, 190));
+  // A leaf across the fruit's right side leaves a small piece of it showing.
+  cv::rectangle(image, cv::Rect(133, 120, 7, 60), cv::Scalar(66, 138, 89), cv::FILLED);
+  DrawFruit(image, piece, 4, cv::Vec3d(40, 35, 190));
+  DrawFruit(image, lone, 4, cv::Vec3d(40, 35, 190));
+  BuiltinOptions options;
+  options.fragment_max_radius_px = 6.0;
+  ExpectDisc(options, image, lone, 4, true, 2);
+  ExpectDisc(options, image, piece, 4, false, 2);
+  options.fragment_max_radius_px = 0.0;  // disabled: the piece is an instance of its own
+  ExpectDisc(options, image, piece, 4, true, 3);
+}
+
+TEST(BuiltinSegmenter, ASmallDiscAmongLargeFruitIsAPiece) {
+  cv::Mat image = Leaves(cv::Size(500, 300), 9);
+  for (int i = 0; i < 6; ++i) {
+    DrawFruit(image, cv::Point(50 + 80 * i, 80), 12, cv::Vec3d(40, 35, 190));
+  }
+  const cv::Point small(250, 230);  // far from every large fruit
+  DrawFruit(image, small, 4, cv::Vec3d(40, 35, 190));
+  BuiltinOptions options;
+  options.fragment_max_radius_px = 5.0;
+  ExpectDisc(options, image, small, 4, false, 6);
+  options.fragment_image_ratio = 0.0;
+  ExpectDisc(options, image, small, 4, true, 7);
+}
+
+TEST(BuiltinSegmenter, APeakAtTheEndOfALargeFruitsSpurIsNoFruit) {
+  // Fruit colour running out of a large fruit (a stem, a blushed leaf) ends in a small peak.
+  cv::Mat image = Leaves(cv::Size(300, 200), 10);
+  const cv::Point centre(150, 100);
+  DrawFruit(image, centre, 12, cv::Vec3d(40, 35, 190));
+  cv::rectangle(image, cv::Rect(160, 98, 26, 5), cv::Scalar(40, 35, 170), cv::FILLED);
+  DrawFruit(image, cv::Point(190, 100), 4, cv::Vec3d(40, 35, 190));
+  BuiltinOptions options;
+  options.fragment_max_radius_px = 6.0;
+  options.fragment_reach = 0.0;  // only the split decides here
+  absl::StatusOr<std::vector<Instance>> found = BuiltinSegmenter(options, 12).Segment(image);
+  ASSERT_TRUE(found.ok());
+  ASSERT_EQ(found->size(), 1u);
+  double iou = 0.0;
+  EXPECT_NE(Best(*found, centre, 12, image.size(), iou), nullptr);
+  EXPECT_GE(iou, 0.6);
+
+  options.fragment_max_radius_px = 0.0;  // the spur's peaks become discs of their own
+  found = BuiltinSegmenter(options, 12).Segment(image);
+  ASSERT_TRUE(found.ok());
+  EXPECT_GT(found->size(), 1u);
+}
+
+TEST(BuiltinSegmenter, AShadedRoundFruitMayBeGreenerThanTheBand) {
+  // Hue 42 (OpenCV scale): inside the band of this canopy (its leaves' hue ~50 shifts the band's
+  // end to 43), but above the mean-hue limit for flat blobs (43 - 2).
+  cv::Mat image = Leaves(cv::Size(300, 200), 8);
+  const cv::Point centre(150, 100);
+  DrawFruit(image, centre, 14, cv::Vec3d(70, 190, 142));
+  absl::StatusOr<std::vector<Instance>> found = Segmenter().Segment(image);
+  ASSERT_TRUE(found.ok());
+  double iou = 0.0;
+  EXPECT_NE(Best(*found, centre, 14, image.size(), iou), nullptr);
+  EXPECT_GE(iou, 0.6);
+
+  BuiltinOptions strict;
+  strict.round_mean_hue_margin = strict.max_mean_hue_margin;
+  found = BuiltinSegmenter(strict, 12).Segment(image);
+  ASSERT_TRUE(found.ok());
+  Best(*found, centre, 14, image.size(), iou);
+  EXPECT_LT(iou, 0.3);
 }
 
 TEST(BuiltinSegmenter, RejectsNonColourImages) {
