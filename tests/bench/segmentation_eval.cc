@@ -364,6 +364,8 @@ int main(int argc, char** argv) {
   auto& b = options.builtin;
   eval->add_option("--work-scale", b.work_scale);
   eval->add_option("--green-hue-high", b.green_hue_high);
+  eval->add_option("--max-hue-shift", b.max_hue_shift);
+  eval->add_option("--reference-leaf-hue", b.reference_leaf_hue);
   eval->add_option("--green-min-saturation", b.green_min_saturation);
   eval->add_option("--red-min-saturation", b.red_min_saturation);
   eval->add_option("--min-value", b.min_value);
