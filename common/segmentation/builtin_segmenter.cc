@@ -69,7 +69,7 @@ std::vector<Instance> DropFragments(std::vector<Candidate> candidates, const Bui
           o.fragment_image_ratio > 0.0 && median_radius >= o.fragment_image_ratio * small.radius;
       for (size_t i = 0; i < candidates.size() && !fragment; ++i) {
         const Candidate& big = candidates[i];
-        if (big.radius < o.fragment_size_ratio * small.radius) continue;
+        if (&big == &small || big.radius < o.fragment_size_ratio * small.radius) continue;
         const cv::Point2f d = small.centre - big.centre;
         fragment = std::hypot(d.x, d.y) <= o.fragment_reach * big.radius;
       }
