@@ -9,23 +9,30 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/geodetic.h"
 #include "geometry/pose.h"
 
 namespace orchard::fusion {
 
 // One LiDAR scan in the lidar frame, invalid returns (zero xyz / zero range) removed.
 struct LidarScan {
-  double stamp_s = 0.0;                  // scan start (ouster-ros header stamp)
-  std::vector<Eigen::Vector3f> points;   // lidar frame
-  std::vector<float> time_offset_s;      // per point, seconds after stamp_s; empty: all at stamp_s
+  double stamp_s = 0.0;                 // scan start (ouster-ros header stamp)
+  std::vector<Eigen::Vector3f> points;  // lidar frame
+  std::vector<float> time_offset_s;     // per point, seconds after stamp_s; empty: all at stamp_s
 };
 
 // One camera image, with the supplied instance masks when the bag has them.
 struct CameraFrame {
-  int64_t index = 0;                     // 0-based frame number in the session, time order
-  double stamp_s = 0.0;                  // exposure middle (time offset already applied)
-  cv::Mat bgr;                           // CV_8UC3
-  std::optional<cv::Mat> labels;         // CV_16UC1 label image (0 background), same size
+  int64_t index = 0;              // 0-based frame number in the session, time order
+  double stamp_s = 0.0;           // exposure middle (time offset already applied)
+  cv::Mat bgr;                    // CV_8UC3
+  std::optional<cv::Mat> labels;  // CV_16UC1 label image (0 background), same size
+};
+
+// One GNSS fix of the antenna (taken to sit at the body origin).
+struct GpsSample {
+  double stamp_s = 0.0;
+  geometry::Geodetic fix;
 };
 
 // One odometry pose: map (session odometry frame) from body.

@@ -21,8 +21,9 @@ struct GeoFixPair {
 struct GeoreferenceOptions {
   int min_fixes = 10;
   // The fixes must spread at least this far (the longer side of their extent) for the yaw to
-  // be fixed: at 0.5 m GPS noise, 10 m gives a yaw error of a few degrees.
-  double min_extent_m = 10.0;
+  // be fixed: at 0.5 m GPS noise, 5 m gives a yaw error of 1-3 degrees (the trunk alignment
+  // takes the rest).
+  double min_extent_m = 5.0;
   // Fixes whose residual exceeds this many robust sigmas (1.4826 x median absolute residual,
   // at least min_sigma_m) are outliers (multipath, jumps).
   double outlier_sigmas = 3.0;

@@ -290,7 +290,9 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     ORCHARD_RETURN_IF_ERROR(timer.Begin("trees", 0.8));
     ORCHARD_ASSIGN_OR_RETURN(
         TreeStepResult trees,
-        AssignFruitTrees(options, input.map_points, input.layout, positions, input.session_start));
+        AssignFruitTrees(options, input.map_points, input.layout, positions, input.session_start,
+                         input.georeference ? &*input.georeference : nullptr,
+                         input.georeference_note));
     summary.trunks_detected = trees.trunks_detected;
     summary.tree_source = trees.source;
     for (const std::string& w : trees.warnings) summary.warnings.push_back(w);
@@ -314,6 +316,7 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     summary.fruits = static_cast<int64_t>(result.fruits.size());
   }
   result.summary = std::move(summary);
+  result.georeference = std::move(input.georeference);
   return result;
 }
 

@@ -18,6 +18,7 @@ absl::Status TreeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(trunks.Validate());
   ORCHARD_RETURN_IF_ERROR(layout.Validate());
   ORCHARD_RETURN_IF_ERROR(align.Validate());
+  if (!(gps_search_m >= 0.0)) return absl::InvalidArgumentError("gps_search_m must be >= 0");
   if (max_shift_trees < 0) return absl::InvalidArgumentError("max_shift_trees must be >= 0");
   return absl::OkStatus();
 }
@@ -58,6 +59,7 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("fragment_merge", fragment_merge.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sizing", sizing.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
+  ORCHARD_RETURN_IF_ERROR(georeference.Validate());
   ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));
   return absl::OkStatus();
 }

@@ -10,6 +10,7 @@
 #include "fusion/fuse_frame.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
+#include "geometry/georeference.h"
 #include "refinement/refine_options.h"
 #include "segmentation/segmenter.h"
 #include "sizing/sizing_options.h"
@@ -32,6 +33,9 @@ struct TreeOptions {
   trees::AlignOptions align;
   // Whole-tree shifts along the row tried when aligning a layout from another session.
   int max_shift_trees = 4;
+  // A lat/lon layout placed by the session's GPS georeference is aligned to the trunks from
+  // starts within this distance of the GPS placement (consumer GPS: metre-level errors).
+  double gps_search_m = 1.0;
   absl::Status Validate() const;
 };
 
@@ -167,6 +171,8 @@ struct LocalizeOptions {
   }();
   sizing::SizingOptions sizing;
   TreeOptions trees;
+  // (ours) The session's map frame on the earth, from its GPS fixes: places lat/lon tree layouts.
+  geometry::GeoreferenceOptions georeference;
   PipelineOptions pipeline;
 
   absl::Status Validate() const;

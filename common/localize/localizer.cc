@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <future>
 #include <mutex>
@@ -60,7 +61,21 @@ class SessionLocalizer::Impl {
     if (odometry_.empty()) first_pose_xy_ = pose.map_from_body.translation().head<2>();
     ORCHARD_RETURN_IF_ERROR(odometry_.Add(pose));
     ORCHARD_RETURN_IF_ERROR(ExtendCorrected());
+    ResolveGps();
     return Advance(false);
+  }
+
+  absl::Status AddGps(const fusion::GpsSample& gps) {
+    if (!std::isfinite(gps.fix.lat_deg) || !std::isfinite(gps.fix.lon_deg) ||
+        std::abs(gps.fix.lat_deg) > 90.0 || std::abs(gps.fix.lon_deg) > 180.0) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("GPS fix at %.3f s is not a position (lat %g, lon %g)", gps.stamp_s,
+                          gps.fix.lat_deg, gps.fix.lon_deg));
+    }
+    ++summary_.gps_fixes;
+    pending_gps_.push_back(gps);
+    ResolveGps();
+    return absl::OkStatus();
   }
 
   absl::Status AddScan(fusion::LidarScan scan) {
@@ -126,6 +141,7 @@ class SessionLocalizer::Impl {
     summary_.tracks = static_cast<int64_t>(tracks.size());
     AssemblyInput input{rig_->camera,  tracker_.views(), std::move(tracks),
                         map_.Points(), layout_,          first_pose_xy_};
+    AttachGeoreference(input);
     return AssembleFruits(options_, std::move(input), std::move(summary_), stage);
   }
 
@@ -297,6 +313,36 @@ class SessionLocalizer::Impl {
     return absl::OkStatus();
   }
 
+  // GPS fixes at times the trajectory covers become (map position, fix) pairs.
+  void ResolveGps() {
+    while (!pending_gps_.empty() && !trajectory_.empty() &&
+           pending_gps_.front().stamp_s <= trajectory_.latest_stamp_s()) {
+      const fusion::GpsSample& g = pending_gps_.front();
+      if (g.stamp_s >= trajectory_.first_stamp_s()) {
+        gps_pairs_.push_back({trajectory_.AtClamped(g.stamp_s).translation(), g.fix});
+      }
+      pending_gps_.pop_front();
+    }
+  }
+
+  void AttachGeoreference(AssemblyInput& input) {
+    ResolveGps();
+    if (summary_.gps_fixes == 0) {
+      input.georeference_note = "the bag has no GPS fixes";
+      summary_.georeference = "no GPS fixes";
+      return;
+    }
+    absl::StatusOr<geometry::Georeference> g =
+        geometry::FitGeoreference(gps_pairs_, options_.georeference);
+    if (g.ok()) {
+      summary_.georeference = g->BriefReport();
+      input.georeference = std::move(*g);
+    } else {
+      input.georeference_note = std::string(g.status().message());
+      summary_.georeference = "no GPS georeference: " + input.georeference_note;
+    }
+  }
+
   LocalizeOptions options_;
   TreeLayout layout_;
   std::unique_ptr<segmentation::Segmenter> segmenter_;
@@ -313,6 +359,8 @@ class SessionLocalizer::Impl {
   tracking::FrameTracker tracker_;
   std::deque<fusion::LidarScan> pending_scans_;
   std::deque<PendingFrame> pending_frames_;
+  std::deque<fusion::GpsSample> pending_gps_;
+  std::vector<geometry::GeoFixPair> gps_pairs_;
   LocalizeSummary summary_;
   Eigen::Vector2d first_pose_xy_ = Eigen::Vector2d::Zero();
   double segment_wait_s_ = 0, fuse_s_ = 0, track_s_ = 0, accumulate_s_ = 0, correct_s_ = 0;
@@ -335,6 +383,7 @@ absl::Status SessionLocalizer::SetRig(const RigState& rig) { return impl_->SetRi
 bool SessionLocalizer::HasRig() const { return impl_->HasRig(); }
 absl::Status SessionLocalizer::AddPose(const fusion::PoseSample& p) { return impl_->AddPose(p); }
 absl::Status SessionLocalizer::AddScan(fusion::LidarScan s) { return impl_->AddScan(std::move(s)); }
+absl::Status SessionLocalizer::AddGps(const fusion::GpsSample& g) { return impl_->AddGps(g); }
 absl::Status SessionLocalizer::AddFrame(fusion::CameraFrame f) {
   return impl_->AddFrame(std::move(f));
 }

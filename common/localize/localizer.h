@@ -16,6 +16,7 @@
 #include "absl/status/statusor.h"
 #include "fusion/sensor_data.h"
 #include "geometry/camera_model.h"
+#include "geometry/georeference.h"
 #include "geometry/pose.h"
 #include "localize/localize_options.h"
 #include "trees/tree_layout.h"
@@ -70,7 +71,9 @@ struct LocalizeSummary {
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;
   int64_t trunks_detected = 0;
-  std::string tree_source;      // "imported", "detected", "none"
+  std::string tree_source;      // "imported", "imported+gps", ..., "detected", "none"
+  int64_t gps_fixes = 0;        // received
+  std::string georeference;     // the GPS georeference's brief report, or why there is none
   std::string pose_correction;  // LiDAR pose correction report (empty: disabled)
   std::string refinement_report;
   bool refinement_converged = false;
@@ -85,6 +88,7 @@ struct LocalizeSummary {
 struct LocalizeResult {
   std::vector<LocalizedFruit> fruits;
   std::vector<LocalizedTree> trees;
+  std::optional<geometry::Georeference> georeference;  // the session's map frame on the earth
   LocalizeSummary summary;
 };
 
@@ -92,12 +96,21 @@ struct LocalizeResult {
 // non-OK status (cancellation) stops the work and is returned by Finish().
 using StageCallback = std::function<absl::Status(const std::string& stage, double fraction)>;
 
-// The orchard's imported tree layout, in the map frame of its first session.
+struct GeodeticTree {
+  std::string id;
+  std::string row;
+  geometry::Geodetic position;  // altitude unused
+};
+
+// The orchard's imported tree layout, in the map frame of its first session, or in lat/lon.
 struct TreeLayout {
   std::vector<trees::TreeLayoutEntry> trees;
   // True when this session is that first session (positions need no alignment); otherwise
   // the layout is aligned to the trunks detected in this session's map.
   bool in_session_frame = true;
+  // Used when `trees` is empty: placed in the session's map by its GPS georeference, then
+  // aligned to the detected trunks.
+  std::vector<GeodeticTree> geodetic_trees;
 };
 
 class SessionLocalizer {
@@ -111,6 +124,7 @@ class SessionLocalizer {
   bool HasRig() const;
   absl::Status AddPose(const fusion::PoseSample& pose);
   absl::Status AddScan(fusion::LidarScan scan);
+  absl::Status AddGps(const fusion::GpsSample& gps);
   absl::Status AddFrame(fusion::CameraFrame frame);
 
   // Frames processed so far (for progress).

@@ -40,13 +40,21 @@ std::vector<trees::TreeLayoutEntry> Moved(const std::vector<trees::TreeLayoutEnt
   return out;
 }
 
+// Where the layout's alignment to the trunks starts from.
+struct AlignStarts {
+  bool from_centroids = true;  // the layout's centroid on the trunks' (else where it is)
+  int max_shift_trees = 0;     // whole-tree shifts along the row
+  double search_m = 0.0;       // and shifts of up to this along and across it (steps of 0.4 m)
+  std::vector<double> yaws_deg = {0.0};
+};
+
 // ICP from identity locks on a neighbour tree when the layout is off by more than half a
 // spacing (sessions start metres and up to ~15 deg apart): try whole-tree shifts along the row
 // and yaws up to 20 deg,
 // keep the fit with the most matched trees, then the smallest residual.
 absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
     const std::vector<trees::TreeLayoutEntry>& layout, const std::vector<Eigen::Vector3d>& trunks,
-    const trees::AlignOptions& options, int max_shift_trees) {
+    const trees::AlignOptions& options, const AlignStarts& starts) {
   std::vector<Eigen::Vector3d> positions;
   Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
   for (const auto& t : layout) {
@@ -58,15 +66,26 @@ absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
   for (const Eigen::Vector3d& t : trunks) trunk_centroid += t.head<2>();
   if (!trunks.empty()) trunk_centroid /= static_cast<double>(trunks.size());
   // Frames of two sessions differ by metres: start from the centroids on top of each other.
-  const Eigen::Vector2d base = trunks.empty() ? Eigen::Vector2d(Eigen::Vector2d::Zero())
-                                              : Eigen::Vector2d(trunk_centroid - pivot);
+  const Eigen::Vector2d base = trunks.empty() || !starts.from_centroids
+                                   ? Eigen::Vector2d(Eigen::Vector2d::Zero())
+                                   : Eigen::Vector2d(trunk_centroid - pivot);
   const Eigen::Vector2d along = trees::AlongRowDirection(positions);
+  const Eigen::Vector2d across(-along.y(), along.x());
   const double spacing = MedianSpacing(layout);
+  std::vector<Eigen::Vector2d> offsets;
+  const int steps = static_cast<int>(std::floor(starts.search_m / 0.4 + 1e-9));
+  for (int k = -starts.max_shift_trees; k <= starts.max_shift_trees; ++k) {
+    for (int a = -steps; a <= steps; ++a) {
+      for (int c = -steps; c <= steps; ++c) {
+        offsets.push_back(base + along * (k * spacing + 0.4 * a) + across * (0.4 * c));
+      }
+    }
+  }
   std::optional<trees::LayoutAlignment> best;
-  for (int k = -max_shift_trees; k <= max_shift_trees; ++k) {
-    for (double yaw_deg : {0.0, -5.0, 5.0, -10.0, 10.0, -15.0, 15.0, -20.0, 20.0}) {
+  for (const Eigen::Vector2d& offset : offsets) {
+    for (double yaw_deg : starts.yaws_deg) {
       const std::vector<trees::TreeLayoutEntry> start =
-          Moved(layout, pivot, yaw_deg * M_PI / 180.0, base + along * (k * spacing));
+          Moved(layout, pivot, yaw_deg * M_PI / 180.0, offset);
       absl::StatusOr<trees::LayoutAlignment> fit =
           trees::AlignLayoutToTrunks(start, trunks, options);
       if (!fit.ok()) continue;
@@ -80,17 +99,43 @@ absl::StatusOr<trees::LayoutAlignment> AlignMultiStart(
   return *best;
 }
 
+// A lat/lon layout in the session's map, placed by the GPS georeference (x-y; z at the
+// antenna's height, unused by the assignment).
+TreeLayout PlacedByGps(const TreeLayout& layout, const geometry::Georeference& georeference) {
+  TreeLayout placed;
+  placed.in_session_frame = false;
+  for (const GeodeticTree& t : layout.geodetic_trees) {
+    geometry::Geodetic g = t.position;
+    g.alt_m = georeference.plane.origin().alt_m;
+    placed.trees.push_back({t.id, t.row, georeference.ToMap(g)});
+  }
+  return placed;
+}
+
 }  // namespace
 
 absl::StatusOr<TreeStepResult> AssignFruitTrees(const LocalizeOptions& options,
                                                 const std::vector<Eigen::Vector3f>& map_points,
-                                                const TreeLayout& layout,
+                                                const TreeLayout& imported,
                                                 const std::vector<Eigen::Vector3d>& positions,
-                                                const Eigen::Vector2d& session_start) {
+                                                const Eigen::Vector2d& session_start,
+                                                const geometry::Georeference* georeference,
+                                                const std::string& georeference_note) {
   TreeStepResult r;
   r.fruit_tree.assign(positions.size(), "");
   std::vector<trees::TreeLayoutEntry> used;
   bool detected = false;
+  TreeLayout layout = imported;
+  const bool gps_placed =
+      imported.trees.empty() && !imported.geodetic_trees.empty() && georeference;
+  if (gps_placed) {
+    layout = PlacedByGps(imported, *georeference);
+  } else if (imported.trees.empty() && !imported.geodetic_trees.empty()) {
+    r.warnings.push_back(absl::StrCat(
+        "the imported tree layout has only lat/lon positions and this session has no GPS "
+        "georeference (",
+        georeference_note, "); detected trunks are used"));
+  }
   if (!layout.trees.empty() && layout.in_session_frame) {
     used = layout.trees;
     r.source = "imported";
@@ -101,16 +146,34 @@ absl::StatusOr<TreeStepResult> AssignFruitTrees(const LocalizeOptions& options,
     std::vector<Eigen::Vector3d> trunks;
     for (const trees::DetectedTrunk& t : found.trunks) trunks.push_back(t.position);
     if (!layout.trees.empty()) {
+      AlignStarts starts;
+      if (gps_placed) {
+        starts.from_centroids = false;
+        starts.search_m = options.trees.gps_search_m;
+        starts.yaws_deg = {0.0, -2.0, 2.0, -4.0, 4.0};
+      } else {
+        starts.max_shift_trees = options.trees.max_shift_trees;
+        starts.yaws_deg = {0.0, -5.0, 5.0, -10.0, 10.0, -15.0, 15.0, -20.0, 20.0};
+      }
       absl::StatusOr<trees::LayoutAlignment> aligned =
-          AlignMultiStart(layout.trees, trunks, options.trees.align, options.trees.max_shift_trees);
+          AlignMultiStart(layout.trees, trunks, options.trees.align, starts);
+      const std::string imported_as = gps_placed ? "imported+gps" : "imported";
       if (aligned.ok() &&
           aligned->matches >= std::min<int>(options.trees.align.min_matches,
                                             static_cast<int>(layout.trees.size()))) {
         used = aligned->aligned;
-        r.source = "imported+aligned";
+        r.source = imported_as + "+aligned";
         r.warnings.push_back(absl::StrFormat(
             "imported layout aligned to %d of %d detected trunks (rms %.2f m, yaw %.1f deg)",
             aligned->matches, trunks.size(), aligned->rms_m, aligned->yaw * 180.0 / M_PI));
+      } else if (gps_placed) {
+        used = layout.trees;
+        r.source = imported_as;
+        r.warnings.push_back(absl::StrFormat(
+            "the lat/lon tree layout could not be aligned to this session's trunks (%s); it is "
+            "placed by GPS alone (fix rms %.2f m)",
+            aligned.ok() ? "too few matches" : std::string(aligned.status().message()),
+            georeference->rms_m));
       } else {
         r.warnings.push_back(
             absl::StrCat("the imported tree layout could not be aligned to this session's trunks (",

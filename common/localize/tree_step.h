@@ -16,16 +16,18 @@ struct TreeStepResult {
   std::vector<LocalizedTree> trees;
   std::vector<std::string> fruit_tree;  // per fruit: tree id or empty
   int trunks_detected = 0;
-  std::string source;  // "imported", "imported+aligned", "detected", "none"
+  // "imported", "imported+aligned", "imported+gps", "imported+gps+aligned", "detected", "none"
+  std::string source;
   std::vector<std::string> warnings;
 };
 
 // `session_start`: x-y where the walk began (detected trees are numbered from the trunk
-// nearest it).
-absl::StatusOr<TreeStepResult> AssignFruitTrees(const LocalizeOptions& options,
-                                                const std::vector<Eigen::Vector3f>& map_points,
-                                                const TreeLayout& layout,
-                                                const std::vector<Eigen::Vector3d>& positions,
-                                                const Eigen::Vector2d& session_start);
+// nearest it). `georeference` (may be null; `georeference_note` then says why) places a
+// lat/lon layout in the session's map.
+absl::StatusOr<TreeStepResult> AssignFruitTrees(
+    const LocalizeOptions& options, const std::vector<Eigen::Vector3f>& map_points,
+    const TreeLayout& layout, const std::vector<Eigen::Vector3d>& positions,
+    const Eigen::Vector2d& session_start, const geometry::Georeference* georeference = nullptr,
+    const std::string& georeference_note = "");
 
 }  // namespace orchard::localize

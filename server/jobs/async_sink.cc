@@ -66,6 +66,10 @@ absl::Status AsyncSink::OnPose(const fusion::PoseSample& pose) {
   return Push([this, pose] { return inner_->OnPose(pose); });
 }
 
+absl::Status AsyncSink::OnGps(const bag::GpsFix& fix) {
+  return Push([this, fix] { return inner_->OnGps(fix); });
+}
+
 absl::Status AsyncSink::OnScan(fusion::LidarScan scan) {
   auto shared = std::make_shared<fusion::LidarScan>(std::move(scan));
   return Push([this, shared] { return inner_->OnScan(std::move(*shared)); });

@@ -24,6 +24,7 @@ class AsyncSink : public bag::SensorSink {
                                  const geometry::Pose& parent_from_child) override;
   absl::Status OnPose(const fusion::PoseSample& pose) override;
   absl::Status OnScan(fusion::LidarScan scan) override;
+  absl::Status OnGps(const bag::GpsFix& fix) override;
   absl::Status OnFrame(fusion::CameraFrame frame) override;
 
   // Waits until the queue is drained and the worker stopped; the inner sink's first error.

@@ -72,17 +72,20 @@ absl::StatusOr<localize::TreeLayout> LoadLayout(store::Store& st, const store::S
   int latlon_only = 0;
   for (const store::TreeRecord& t : trees) {
     if (t.source != "imported") continue;
+    if (t.lat && t.lon) layout.geodetic_trees.push_back({t.name, t.row, {*t.lat, *t.lon, 0.0}});
     if (!t.x || !t.y) {
       ++latlon_only;
       continue;
     }
     layout.trees.push_back({t.name, t.row, Eigen::Vector3d(*t.x, *t.y, t.z.value_or(0.0))});
   }
-  if (latlon_only > 0) {
+  // A layout with map positions for some trees only: those are used, the rest are not.
+  if (!layout.trees.empty() && latlon_only > 0) {
     warnings->push_back(absl::StrCat(latlon_only,
-                                     " imported trees have only lat/lon and are not used (lat/lon "
-                                     "layouts are not mapped to the session frame yet)"));
+                                     " imported trees have only lat/lon and are not used (the "
+                                     "rest of the layout has map positions)"));
   }
+  if (!layout.trees.empty()) layout.geodetic_trees.clear();
   store::PageSpec page;
   page.limit = 100000;
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::SessionRecord> sessions,
@@ -114,6 +117,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"fruits_with_tree", s.fruits_with_tree},
           {"trunks_detected", s.trunks_detected},
           {"tree_source", s.tree_source},
+          {"gps_fixes", s.gps_fixes},
           {"pose_correction", s.pose_correction},
           {"refinement",
            {{"report", s.refinement_report},
@@ -121,6 +125,22 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
             {"initial_cost", s.refinement_initial_cost},
             {"final_cost", s.refinement_final_cost}}},
           {"warnings", s.warnings}};
+}
+
+// The session's map frame on the earth: ENU about `origin`, enu_from_map a yaw and a shift.
+nlohmann::json GeoreferenceJson(const localize::LocalizeResult& r) {
+  nlohmann::json j = {{"report", r.summary.georeference}};
+  if (!r.georeference) return j;
+  const geometry::Georeference& g = *r.georeference;
+  const geometry::Geodetic& o = g.plane.origin();
+  const Eigen::Vector3d t = g.enu_from_map.translation();
+  j["origin"] = {{"lat", o.lat_deg}, {"lon", o.lon_deg}, {"alt_m", o.alt_m}};
+  j["enu_from_map"] = {{"yaw_rad", g.yaw_rad}, {"translation_m", {t.x(), t.y(), t.z()}}};
+  j["fixes"] = g.fixes;
+  j["inliers"] = g.inliers;
+  j["rms_m"] = g.rms_m;
+  j["extent_m"] = g.extent_m;
+  return j;
 }
 
 nlohmann::json StreamJson(const bag::StreamStats& s) {
@@ -272,6 +292,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
                             {"segmentation", options.segmentation.backend},
                             {"rig", sink.rig_source()},
                             {"localization", SummaryJson(located.summary)},
+                            {"georeference", GeoreferenceJson(located)},
                             {"stream", StreamJson(stats)},
                             {"warnings", warnings}};
   result.session_summary_json = summary.dump();

@@ -115,6 +115,10 @@ absl::Status LocalizeSink::OnPose(const fusion::PoseSample& pose) {
   return localizer_->AddPose(pose);
 }
 
+absl::Status LocalizeSink::OnGps(const bag::GpsFix& fix) {
+  return localizer_->AddGps({fix.stamp_s, {fix.latitude_deg, fix.longitude_deg, fix.altitude_m}});
+}
+
 absl::Status LocalizeSink::OnScan(fusion::LidarScan scan) {
   if (!rig_set_ && !transforms_.empty()) {
     // Scans need body_from_lidar before the first image resolves the whole rig.

@@ -36,6 +36,7 @@ class LocalizeSink : public bag::SensorSink {
                                  const geometry::Pose& parent_from_child) override;
   absl::Status OnPose(const fusion::PoseSample& pose) override;
   absl::Status OnScan(fusion::LidarScan scan) override;
+  absl::Status OnGps(const bag::GpsFix& fix) override;
   absl::Status OnFrame(fusion::CameraFrame frame) override;
 
   // After the stream: frames still waiting for the rig are given to the localizer, or the reason

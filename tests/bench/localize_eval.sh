@@ -4,7 +4,8 @@
 # and scores the export with `orchard eval` against SIM_DIR/ground_truth.json.
 # Usage: tests/bench/localize_eval.sh BUILD_DIR SIM_DIR [--param key=value ...]
 # Prints per session: job wall time, bag duration, per-stage seconds, peak RSS of orchardd,
-# then the eval table. Set KEEP=DIR to keep the export and eval JSON in DIR.
+# then the eval table. Set KEEP=DIR to keep the export and eval JSON in DIR, TREES=FILE to
+# import a tree layout (e.g. SIM_DIR/trees_latlon.csv) before the uploads.
 set -euo pipefail
 build="$(cd "$1" && pwd)"; shift
 sim="$(cd "$1" && pwd)"; shift
@@ -19,6 +20,7 @@ for _ in $(seq 100); do grep -q "http listening" "$work/out" 2>/dev/null && brea
 export ORCHARD_SERVER=$(sed -n 's/^grpc listening on //p' "$work/out")
 export ORCHARD_TOKEN=$(cat "$work/data/admin.token")
 
+if [ -n "${TREES:-}" ]; then "$bin/orchard" trees import --orchard sim "$TREES" >/dev/null; fi
 peak_kb=0
 for bag in "$sim"/session_*.bag; do
   name=$(basename "$bag" .bag)
@@ -49,6 +51,7 @@ print(f"{job.get('name', job.get('id', ''))}: state {job.get('state')}, job {wal
       f"{dur:.1f} s of bag ({wall / dur if dur else 0:.2f} x real time), fruits {r.get('fruit_count')}")
 print("  stages: " + ", ".join(f"{k} {v:.1f}" for k, v in st.items()))
 print("  " + loc.get("report", ""))
+print(f"  trees: {loc.get('tree_source')}; {r.get('georeference', {}).get('report', '')}")
 PY
 done
 echo "orchardd peak RSS: $((peak_kb / 1024)) MiB"

@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -80,6 +82,76 @@ TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
     EXPECT_GE(s["matching"]["matched"].get<int>(), count["estimated"].get<int>() * 8 / 10);
     EXPECT_EQ(s["estimated_without_tree"].get<int>(), 0);
   }
+}
+
+// A layout imported as lat/lon is placed by the session's GPS fixes and aligned to its trunks:
+// fruits carry the layout's tree ids, per tree as many as the truth has.
+TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
+  const std::string out = ScratchFile("sim");
+  const CliResult sim = RunProgram(
+      {ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", "2", "--set", "sessions=1", "--out", out},
+      {}, std::chrono::seconds(300));
+  ASSERT_EQ(sim.exit_code, 0) << Describe(sim);
+  const CliResult imported =
+      RunCliAgainst(*server_, {"trees", "import", "--orchard", "geo", out + "/trees_latlon.csv"});
+  ASSERT_EQ(imported.exit_code, 0) << Describe(imported);
+  std::ifstream truth_file(out + "/ground_truth.json");
+  const json truth = json::parse(truth_file);
+  ASSERT_EQ(truth["sessions"].size(), 1u);
+  const json& session = truth["sessions"][0];
+  std::vector<std::string> args = {"--json", "upload"};
+  for (const json& bag : session["bags"]) args.push_back(out + "/" + bag.get<std::string>());
+  args.insert(args.end(), {"--orchard", "geo", "--date", session["date"], "--wait"});
+  const CliResult up = RunCliAgainst(*server_, args);
+  ASSERT_EQ(up.exit_code, 0) << Describe(up);
+  const json uploaded = json::parse(up.out);
+  ASSERT_EQ(uploaded["state"], "succeeded");
+
+  const CliResult shown =
+      RunCliAgainst(*server_, {"--json", "jobs", "show", uploaded["job"].get<std::string>()});
+  ASSERT_EQ(shown.exit_code, 0) << Describe(shown);
+  const json result = json::parse(shown.out)["result"];
+  EXPECT_EQ(result["localization"]["tree_source"], "imported+gps+aligned") << result.dump();
+  const json& georeference = result["georeference"];
+  ASSERT_TRUE(georeference.contains("rms_m")) << georeference.dump();
+  EXPECT_LT(georeference["rms_m"].get<double>(), 1.0);
+  EXPECT_GE(georeference["inliers"].get<int>(), georeference["fixes"].get<int>() * 8 / 10);
+
+  // Each fruit's tree against the truth trunk nearest to it (x-y, world frame): a layout placed
+  // one tree off would disagree for most fruits.
+  const json& w = session["world_from_odom"];
+  std::vector<std::pair<std::string, std::array<double, 2>>> trunks;
+  for (const json& t : truth["trees"]) {
+    trunks.push_back({t["id"], {t["position"][0].get<double>(), t["position"][1].get<double>()}});
+  }
+  const std::string exported = ScratchFile("export.json");
+  const CliResult exp = RunCliAgainst(
+      *server_, {"export", "--orchard", "geo", "--format", "json", "--out", exported});
+  ASSERT_EQ(exp.exit_code, 0) << Describe(exp);
+  std::ifstream export_file(exported);
+  const json fruits = json::parse(export_file)["sessions"][0]["fruits"];
+  ASSERT_GE(fruits.size(), 20u);
+  int agree = 0;
+  std::set<std::string> trees_used;
+  for (const json& f : fruits) {
+    ASSERT_TRUE(f["tree"].is_string()) << f.dump();
+    trees_used.insert(f["tree"].get<std::string>());
+    const json& p = f["position"];
+    double world[2];
+    for (int r = 0; r < 2; ++r) {
+      world[r] = w[r][3].get<double>();
+      for (int c = 0; c < 3; ++c) world[r] += w[r][c].get<double>() * p[c].get<double>();
+    }
+    std::string nearest;
+    double best = 1e9;
+    for (const auto& [id, xy] : trunks) {
+      const double d = std::hypot(world[0] - xy[0], world[1] - xy[1]);
+      if (d < best) best = d, nearest = id;
+    }
+    agree += nearest == f["tree"].get<std::string>();
+  }
+  EXPECT_EQ(trees_used.size(), trunks.size());
+  EXPECT_GE(agree, static_cast<int>(fruits.size()) * 9 / 10) << agree << " of " << fruits.size();
 }
 
 }  // namespace

@@ -6,6 +6,12 @@
 
 namespace orchard::sim {
 
+geometry::Geodetic WorldToGeodetic(const SimKnobs& knobs, const Eigen::Vector3d& world) {
+  const geometry::LocalTangentPlane plane(
+      {knobs.gps_origin_lat_deg, knobs.gps_origin_lon_deg, knobs.gps_origin_alt_m});
+  return plane.ToGeodetic(world);
+}
+
 GpsModel::GpsModel(const SimKnobs& knobs, int session, uint64_t seed) : knobs_(knobs) {
   Rng rng(HashKey(seed, 0x695, static_cast<uint64_t>(session)));
   const double s = knobs.gps_noise_m;
@@ -14,18 +20,16 @@ GpsModel::GpsModel(const SimKnobs& knobs, int session, uint64_t seed) : knobs_(k
 }
 
 GpsFix GpsModel::Fix(const Eigen::Vector3d& world_position, double t, uint64_t noise_key) const {
-  constexpr double kEarthRadius = 6378137.0;
   const double s = knobs_.gps_noise_m;
   const Eigen::Vector3d white(HashNormal(HashKey(noise_key, 0)), HashNormal(HashKey(noise_key, 1)),
                               HashNormal(HashKey(noise_key, 2)));
   const Eigen::Vector3d p = world_position + bias_ + std::sin(t / 45.0) * bias_wander_ +
                             0.5 * s * white.cwiseProduct(Eigen::Vector3d(1, 1, 1));
-  const double lat0 = knobs_.gps_origin_lat_deg * M_PI / 180.0;
+  const geometry::Geodetic g = WorldToGeodetic(knobs_, p);
   GpsFix fix;
-  fix.latitude_deg = knobs_.gps_origin_lat_deg + p.y() / kEarthRadius * 180.0 / M_PI;
-  fix.longitude_deg =
-      knobs_.gps_origin_lon_deg + p.x() / (kEarthRadius * std::cos(lat0)) * 180.0 / M_PI;
-  fix.altitude_m = knobs_.gps_origin_alt_m + p.z();
+  fix.latitude_deg = g.lat_deg;
+  fix.longitude_deg = g.lon_deg;
+  fix.altitude_m = g.alt_m;
   fix.sigma_horizontal_m = s;
   fix.sigma_vertical_m = 1.5 * s;
   return fix;

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "geometry/geodetic.h"
 #include "knobs.h"
 
 namespace orchard::sim {
@@ -14,6 +15,10 @@ struct GpsFix {
   double sigma_horizontal_m = 0.0;
   double sigma_vertical_m = 0.0;
 };
+
+// The geodetic position of a world point: world x is east, y north, z up (WGS84 tangent plane
+// about gps_origin_*).
+geometry::Geodetic WorldToGeodetic(const SimKnobs& knobs, const Eigen::Vector3d& world);
 
 // A GNSS receiver at the body origin. World x is east, y north, z up, with the origin at
 // gps_origin_*; errors are a slowly varying bias plus white noise.

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "gps_model.h"
+
 namespace orchard::sim {
 namespace {
 
@@ -88,6 +90,15 @@ std::string TreesCsv(const OrchardModel& model, const geometry::Pose& world_from
     const Eigen::Vector3d p = odom_from_world * tree.base;
     out += tree.id + "," + tree.row + "," + Fixed(p.x(), 4) + "," + Fixed(p.y(), 4) + "," +
            Fixed(p.z(), 4) + "\n";
+  }
+  return out;
+}
+
+std::string TreesLatLonCsv(const OrchardModel& model, const SimKnobs& knobs) {
+  std::string out = "tree_id,row,lat,lon\n";
+  for (const TreeSpec& tree : model.trees) {
+    const geometry::Geodetic g = WorldToGeodetic(knobs, tree.base);
+    out += tree.id + "," + tree.row + "," + Fixed(g.lat_deg, 9) + "," + Fixed(g.lon_deg, 9) + "\n";
   }
   return out;
 }

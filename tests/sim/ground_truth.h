@@ -41,5 +41,7 @@ std::string GroundTruthJson(const std::string& scenario, uint64_t seed, const Si
 
 // trees.csv for `orchard trees import`: tree_id,row,x,y,z in the first session's odometry frame.
 std::string TreesCsv(const OrchardModel& model, const geometry::Pose& world_from_odom0);
+// The same trees as `tree_id,row,lat,lon` (WGS84 degrees, the GPS model's georeference).
+std::string TreesLatLonCsv(const OrchardModel& model, const SimKnobs& knobs);
 
 }  // namespace orchard::sim

@@ -16,6 +16,7 @@
 #include "camera_renderer.h"
 #include "default_rig.h"
 #include "fruit_masks.h"
+#include "geometry/geodetic.h"
 #include "geometry/rig_calibration.h"
 #include "knobs.h"
 #include "lidar_scan.h"
@@ -377,6 +378,34 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
   EXPECT_NE(json["sessions"][0]["world_from_odom"], json["sessions"][1]["world_from_odom"]);
   const std::string trees = ReadFile(a + "/trees.csv");
   EXPECT_EQ(trees.rfind("tree_id,row,x,y,z\n", 0), 0u);
+  // The lat/lon layout is the same trees: distances between them agree with the x/y layout's.
+  const std::string latlon = ReadFile(a + "/trees_latlon.csv");
+  EXPECT_EQ(latlon.rfind("tree_id,row,lat,lon\n", 0), 0u);
+  auto rows = [](const std::string& csv) {
+    std::vector<std::vector<double>> out;
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<double> v;
+      std::istringstream fields(line);
+      std::string f;
+      for (int c = 0; std::getline(fields, f, ','); ++c) {
+        if (c >= 2) v.push_back(std::stod(f));
+      }
+      out.push_back(v);
+    }
+    return out;
+  };
+  const auto xy = rows(trees), ll = rows(latlon);
+  ASSERT_EQ(xy.size(), ll.size());
+  ASSERT_GE(xy.size(), 2u);
+  const geometry::LocalTangentPlane plane({ll[0][0], ll[0][1], 0.0});
+  for (size_t i = 1; i < xy.size(); ++i) {
+    const double d_xy = std::hypot(xy[i][0] - xy[0][0], xy[i][1] - xy[0][1]);
+    const Eigen::Vector3d enu = plane.ToEnu({ll[i][0], ll[i][1], 0.0});
+    EXPECT_NEAR(enu.head<2>().norm(), d_xy, 0.005) << i;
+  }
   const absl::StatusOr<geometry::RigCalibration> calibration =
       geometry::LoadRigCalibration(a + "/calibration.yaml");
   ASSERT_TRUE(calibration.ok()) << calibration.status();

@@ -306,6 +306,10 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
       !status.ok()) {
     return status;
   }
+  if (absl::Status status = WriteText(dir + "/trees_latlon.csv", TreesLatLonCsv(model, knobs));
+      !status.ok()) {
+    return status;
+  }
   if (absl::Status status = geometry::WriteRigCalibration(dir + "/calibration.yaml", published);
       !status.ok()) {
     return status;

@@ -16,6 +16,10 @@ class RecordingSink : public bag::SensorSink {
     return Note('t');
   }
   absl::Status OnPose(const fusion::PoseSample&) override { return Note('p'); }
+  absl::Status OnGps(const bag::GpsFix& fix) override {
+    latitude_sum += fix.latitude_deg;
+    return Note('g');
+  }
   absl::Status OnScan(fusion::LidarScan scan) override {
     points += static_cast<int>(scan.points.size());
     return Note('s');
@@ -27,6 +31,7 @@ class RecordingSink : public bag::SensorSink {
 
   std::string order;
   int points = 0;
+  double latitude_sum = 0.0;
   int64_t fail_at_frame = -1;
 
  private:
@@ -42,6 +47,9 @@ TEST(AsyncSinkTest, DeliversEverythingInOrder) {
     AsyncSink sink(&inner, 2);
     for (int i = 0; i < 50; ++i) {
       ASSERT_TRUE(sink.OnPose({}).ok());
+      bag::GpsFix fix;
+      fix.latitude_deg = 1.0;
+      ASSERT_TRUE(sink.OnGps(fix).ok());
       fusion::LidarScan scan;
       scan.points.resize(3);
       ASSERT_TRUE(sink.OnScan(std::move(scan)).ok());
@@ -52,9 +60,10 @@ TEST(AsyncSinkTest, DeliversEverythingInOrder) {
     EXPECT_TRUE(sink.Close().ok());
   }
   std::string expected;
-  for (int i = 0; i < 50; ++i) expected += "psf";
+  for (int i = 0; i < 50; ++i) expected += "pgsf";
   EXPECT_EQ(inner.order, expected);
   EXPECT_EQ(inner.points, 150);
+  EXPECT_EQ(inner.latitude_sum, 50.0);
 }
 
 TEST(AsyncSinkTest, TheFirstErrorStopsDeliveryAndIsReturned) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "geometry/georeference.h"
+
 namespace orchard::localize {
 namespace {
 
@@ -76,6 +78,78 @@ TEST(TreeStepTest, NoLayoutAndNoTrunksLeavesFruitsWithoutTreeAndSaysSo) {
   EXPECT_EQ(result->source, "none");
   EXPECT_EQ(result->fruit_tree, (std::vector<std::string>{""}));
   EXPECT_FALSE(result->warnings.empty());
+}
+
+// A session whose map is yawed 70 deg from east and shifted; its GPS reads 0.45 m off.
+struct GeoSession {
+  geometry::LocalTangentPlane plane{geometry::Geodetic{40.157, -76.307, 110.0}};
+  Eigen::Isometry3d enu_from_map = [] {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() =
+        Eigen::AngleAxisd(70.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    t.translation() = Eigen::Vector3d(-20.0, 8.0, 1.0);
+    return t;
+  }();
+  geometry::Georeference Fit(const Eigen::Vector3d& bias) const {
+    std::vector<geometry::GeoFixPair> pairs;
+    for (int i = 0; i < 100; ++i) {
+      const Eigen::Vector3d map(-2.0 + 0.2 * i, i % 2 ? 1.5 : 1.4, 0.0);
+      pairs.push_back({map, plane.ToGeodetic(enu_from_map * map + bias)});
+    }
+    absl::StatusOr<geometry::Georeference> g = geometry::FitGeoreference(pairs);
+    EXPECT_TRUE(g.ok()) << g.status();
+    return *g;
+  }
+  TreeLayout LatLon(const std::vector<Eigen::Vector2d>& trunks) const {
+    TreeLayout layout;
+    for (size_t i = 0; i < trunks.size(); ++i) {
+      const geometry::Geodetic g =
+          plane.ToGeodetic(enu_from_map * Eigen::Vector3d(trunks[i].x(), trunks[i].y(), -1.5));
+      layout.geodetic_trees.push_back({"T0" + std::to_string(i + 1), "R1", g});
+    }
+    return layout;
+  }
+};
+
+TEST(TreeStepTest, LatLonLayoutIsPlacedByGpsThenAlignedToTheTrunks) {
+  const std::vector<Eigen::Vector2d> trunks = {{0, 0}, {1.2, 0}, {2.4, 0}, {3.6, 0}};
+  std::vector<Eigen::Vector3d> fruits;
+  for (const Eigen::Vector2d& t : trunks) fruits.emplace_back(t.x() + 0.1, t.y() - 0.4, -0.3);
+  const GeoSession session;
+  // The GPS reads 0.45 m along the row off.
+  const geometry::Georeference georeference =
+      session.Fit(session.enu_from_map.linear() * Eigen::Vector3d(0.45, 0.0, 0.0));
+  LocalizeOptions options;
+  auto result = AssignFruitTrees(options, OrchardMap(trunks), session.LatLon(trunks), fruits,
+                                 Eigen::Vector2d::Zero(), &georeference);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->source, "imported+gps+aligned");
+  EXPECT_EQ(result->fruit_tree, (std::vector<std::string>{"T01", "T02", "T03", "T04"}));
+  ASSERT_EQ(result->trees.size(), 4u);
+  EXPECT_LT((result->trees[1].position.head<2>() - trunks[1]).norm(), 0.05);
+
+  // Without trunks the GPS placement is used alone, off by its error, and says so.
+  auto alone = AssignFruitTrees(options, {}, session.LatLon(trunks), fruits,
+                                Eigen::Vector2d::Zero(), &georeference);
+  ASSERT_TRUE(alone.ok()) << alone.status();
+  EXPECT_EQ(alone->source, "imported+gps");
+  ASSERT_EQ(alone->trees.size(), 4u);
+  EXPECT_NEAR((alone->trees[1].position.head<2>() - trunks[1]).norm(), 0.45, 0.05);
+  ASSERT_FALSE(alone->warnings.empty());
+  EXPECT_NE(alone->warnings.back().find("placed by GPS alone"), std::string::npos);
+}
+
+TEST(TreeStepTest, LatLonLayoutWithoutGpsFallsBackToTrunksAndSaysWhy) {
+  const std::vector<Eigen::Vector2d> trunks = {{0, 0}, {1.2, 0}, {2.4, 0}};
+  const GeoSession session;
+  auto result = AssignFruitTrees(LocalizeOptions(), OrchardMap(trunks), session.LatLon(trunks),
+                                 {Eigen::Vector3d(1.2, -0.3, -0.3)}, Eigen::Vector2d::Zero(),
+                                 nullptr, "the bag has no GPS fixes");
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->source, "detected");
+  ASSERT_FALSE(result->warnings.empty());
+  EXPECT_NE(result->warnings.front().find("only lat/lon positions"), std::string::npos);
+  EXPECT_NE(result->warnings.front().find("the bag has no GPS fixes"), std::string::npos);
 }
 
 }  // namespace
