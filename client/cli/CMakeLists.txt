@@ -20,6 +20,13 @@ target_link_libraries(orchard_eval_input PUBLIC orchard_metrics absl::status abs
   absl::strings nlohmann_json::nlohmann_json)
 orchard_warnings(orchard_eval_input)
 
+# `orchard export --format geojson|ply` (fruits through each session's GPS georeference).
+add_library(orchard_geo_export STATIC geo_export.cc)
+target_include_directories(orchard_geo_export PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(orchard_geo_export PUBLIC orchard_proto orchard_geometry absl::status
+  absl::statusor nlohmann_json::nlohmann_json PRIVATE absl::strings)
+orchard_warnings(orchard_geo_export)
+
 # Streamed SHA-256 of a file (also used by the integration tests).
 add_library(orchard_sha256 STATIC sha256_file.cc)
 target_include_directories(orchard_sha256 PUBLIC ${PROJECT_SOURCE_DIR})
@@ -52,7 +59,7 @@ add_executable(orchard
   upload_command.cc)
 target_include_directories(orchard PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(orchard PRIVATE
-  orchard_sha256 orchard_cli_input orchard_eval_input orchard_proto orchard_bag orchard_metrics orchard_segmentation
+  orchard_sha256 orchard_cli_input orchard_eval_input orchard_geo_export orchard_proto orchard_bag orchard_metrics orchard_segmentation
   gRPC::grpc++ protobuf::libprotobuf nlohmann_json::nlohmann_json CLI11::CLI11)
 orchard_warnings(orchard)
 

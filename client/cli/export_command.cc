@@ -1,4 +1,4 @@
-// orchard export --orchard NAME --format json|csv --out FILE
+// orchard export --orchard NAME --format json|csv|geojson|ply --out FILE
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -9,6 +9,7 @@
 #include "client/cli/cli_error.h"
 #include "client/cli/commands.h"
 #include "client/cli/export_format.h"
+#include "client/cli/geo_export.h"
 #include "client/cli/output.h"
 #include "orchard/v1/query.grpc.pb.h"
 
@@ -39,10 +40,6 @@ void WriteAtomically(const std::string& path, const std::string& content) {
 }
 
 int RunExport(const GlobalOptions& global, const ExportArgs& args) {
-  if (args.format != "json" && args.format != "csv") {
-    throw CliError("export format " + args.format + " is not supported yet (json, csv)",
-                   "UNIMPLEMENTED");
-  }
   ClientContext context(global);
   auto stub = v1::QueryService::NewStub(context.channel());
   v1::ExportRequest request;
@@ -53,6 +50,16 @@ int RunExport(const GlobalOptions& global, const ExportArgs& args) {
   std::ostringstream content;
   if (args.format == "json") {
     content << ExportToJson(response).dump(2) << "\n";
+  } else if (args.format == "geojson") {
+    absl::StatusOr<GeoJsonExport> geo = ExportToGeoJson(response);
+    if (!geo.ok()) throw CliError(std::string(geo.status().message()), "FAILED_PRECONDITION");
+    for (const std::string& s : geo->skipped) {
+      std::cerr << "warning: session " << s
+                << " has no GPS georeference; its fruits are not in the GeoJSON\n";
+    }
+    content << geo->document.dump(1) << "\n";
+  } else if (args.format == "ply") {
+    WriteExportPly(response, content);
   } else {
     WriteExportCsv(response, content);
   }

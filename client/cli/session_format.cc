@@ -29,15 +29,25 @@ nlohmann::json SessionToJson(const v1::Session& session) {
                     {"size_bytes", bag.size_bytes()},
                     {"file_name", bag.file_name()}});
   }
-  return {{"id", session.id()},
-          {"orchard", session.orchard()},
-          {"date", session.date()},
-          {"row", session.row()},
-          {"state", SessionStateName(session.state())},
-          {"fruit_count", session.fruit_count()},
-          {"job", session.job()},
-          {"bags", bags},
-          {"create_time", FormatTimestamp(session.create_time())}};
+  nlohmann::json out = {{"id", session.id()},
+                        {"orchard", session.orchard()},
+                        {"date", session.date()},
+                        {"row", session.row()},
+                        {"state", SessionStateName(session.state())},
+                        {"fruit_count", session.fruit_count()},
+                        {"job", session.job()},
+                        {"bags", bags},
+                        {"create_time", FormatTimestamp(session.create_time())}};
+  if (session.has_georeference()) {
+    const v1::Georeference& g = session.georeference();
+    out["georeference"] = {{"origin", {g.origin_lat(), g.origin_lon(), g.origin_alt_m()}},
+                           {"yaw_rad", g.yaw_rad()},
+                           {"translation_m", {g.east_m(), g.north_m(), g.up_m()}},
+                           {"rms_m", g.rms_m()},
+                           {"fixes", g.fixes()},
+                           {"inliers", g.inliers()}};
+  }
+  return out;
 }
 
 }  // namespace orchard::cli

@@ -75,6 +75,19 @@ v1::Session ToProto(const store::SessionRecord& s) {
   out.set_fruit_count(static_cast<int32_t>(s.fruit_count));
   if (s.latest_job_id) out.set_job(FormatId('J', s.latest_job_id));
   SetTime(s.create_time_ms, out.mutable_create_time());
+  if (const auto& g = s.georeference) {
+    v1::Georeference* p = out.mutable_georeference();
+    p->set_origin_lat(g->origin_lat);
+    p->set_origin_lon(g->origin_lon);
+    p->set_origin_alt_m(g->origin_alt_m);
+    p->set_yaw_rad(g->yaw_rad);
+    p->set_east_m(g->east_m);
+    p->set_north_m(g->north_m);
+    p->set_up_m(g->up_m);
+    p->set_rms_m(g->rms_m);
+    p->set_fixes(static_cast<int32_t>(g->fixes));
+    p->set_inliers(static_cast<int32_t>(g->inliers));
+  }
   return out;
 }
 

@@ -52,6 +52,16 @@ enum class SessionState { kQueued, kProcessing, kDone, kFailed };
 const char* ToString(SessionState s);
 std::optional<SessionState> SessionStateFromString(const std::string& s);
 
+// Where a session's map frame lies on the earth (its localization job's GPS fit): a map point p
+// is R(yaw) p + (east, north, up) in east-north-up metres about the origin.
+struct SessionGeoreference {
+  double origin_lat = 0.0, origin_lon = 0.0, origin_alt_m = 0.0;
+  double yaw_rad = 0.0;
+  double east_m = 0.0, north_m = 0.0, up_m = 0.0;
+  double rms_m = 0.0;
+  int64_t fixes = 0, inliers = 0;
+};
+
 struct SessionRecord {
   int64_t id = 0;
   int64_t orchard_id = 0;
@@ -63,6 +73,7 @@ struct SessionRecord {
   int64_t fruit_count = 0;
   int64_t latest_job_id = 0;
   int64_t create_time_ms = 0;
+  std::optional<SessionGeoreference> georeference;
 };
 
 enum class JobKind { kLocalize, kAssociate };

@@ -37,7 +37,19 @@ constexpr char kSessionColumns[] =
     "s.id, s.orchard_id, o.name, s.date, s.row_name, s.state, s.create_time, "
     "(SELECT COUNT(*) FROM fruits f WHERE f.session_id = s.id), "
     "(SELECT COALESCE(MAX(j.id), 0) FROM jobs j WHERE j.session_id = s.id AND j.kind = "
-    "'localize') FROM sessions s JOIN orchards o ON o.id = s.orchard_id";
+    "'localize'), "
+    // The localization job's GPS georeference (server/jobs/localize_job.cc), NULL without one.
+    "json_extract(s.summary_json, '$.georeference.origin.lat'), "
+    "json_extract(s.summary_json, '$.georeference.origin.lon'), "
+    "json_extract(s.summary_json, '$.georeference.origin.alt_m'), "
+    "json_extract(s.summary_json, '$.georeference.enu_from_map.yaw_rad'), "
+    "json_extract(s.summary_json, '$.georeference.enu_from_map.translation_m[0]'), "
+    "json_extract(s.summary_json, '$.georeference.enu_from_map.translation_m[1]'), "
+    "json_extract(s.summary_json, '$.georeference.enu_from_map.translation_m[2]'), "
+    "json_extract(s.summary_json, '$.georeference.rms_m'), "
+    "json_extract(s.summary_json, '$.georeference.fixes'), "
+    "json_extract(s.summary_json, '$.georeference.inliers') "
+    "FROM sessions s JOIN orchards o ON o.id = s.orchard_id";
 
 SessionRecord ReadSessionRow(const Statement& st) {
   SessionRecord s;
@@ -50,6 +62,13 @@ SessionRecord ReadSessionRow(const Statement& st) {
   s.create_time_ms = st.Int(6);
   s.fruit_count = st.Int(7);
   s.latest_job_id = st.Int(8);
+  bool complete = true;
+  for (int c = 9; c < 19; ++c) complete = complete && !st.IsNull(c);
+  if (complete) {
+    s.georeference =
+        SessionGeoreference{st.Real(9),  st.Real(10), st.Real(11), st.Real(12), st.Real(13),
+                            st.Real(14), st.Real(15), st.Real(16), st.Int(17),  st.Int(18)};
+  }
   return s;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "geometry/geodetic.h"
 #include "tests/integration/cli_runner.h"
 #include "tests/integration/server_test.h"
 
@@ -152,6 +153,40 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
   }
   EXPECT_EQ(trees_used.size(), trunks.size());
   EXPECT_GE(agree, static_cast<int>(fruits.size()) * 9 / 10) << agree << " of " << fruits.size();
+
+  // The session carries its georeference; GeoJSON puts every fruit within a canopy's reach of
+  // its tree's lat/lon (the GPS error included).
+  const CliResult listed =
+      RunCliAgainst(*server_, {"--json", "sessions", "list", "--orchard", "geo"});
+  ASSERT_EQ(listed.exit_code, 0) << Describe(listed);
+  const json listed_session = json::parse(listed.out)["sessions"][0];
+  ASSERT_TRUE(listed_session.contains("georeference")) << listed_session.dump();
+  EXPECT_EQ(listed_session["georeference"]["fixes"], georeference["fixes"]);
+  std::map<std::string, geometry::Geodetic> tree_latlon;
+  std::ifstream latlon(out + "/trees_latlon.csv");
+  std::string line;
+  std::getline(latlon, line);
+  while (std::getline(latlon, line)) {
+    char id[32], row[32];
+    double lat = 0, lon = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%31[^,],%31[^,],%lf,%lf", id, row, &lat, &lon), 4) << line;
+    tree_latlon[id] = {lat, lon, 0.0};
+  }
+  const std::string geojson = ScratchFile("fruits.geojson");
+  const CliResult geo = RunCliAgainst(
+      *server_, {"export", "--orchard", "geo", "--format", "geojson", "--out", geojson});
+  ASSERT_EQ(geo.exit_code, 0) << Describe(geo);
+  std::ifstream geo_file(geojson);
+  const json features = json::parse(geo_file)["features"];
+  ASSERT_EQ(features.size(), fruits.size());
+  for (const json& f : features) {
+    const std::string tree = f["properties"]["tree"];
+    ASSERT_TRUE(tree_latlon.count(tree)) << tree;
+    const geometry::LocalTangentPlane plane(tree_latlon[tree]);
+    const json& c = f["geometry"]["coordinates"];
+    const Eigen::Vector3d enu = plane.ToEnu({c[1].get<double>(), c[0].get<double>(), 0.0});
+    EXPECT_LT(enu.head<2>().norm(), 1.5) << f.dump();
+  }
 }
 
 }  // namespace
