@@ -211,7 +211,7 @@ void ApplyVisibilityRule(const PipelineOptions& options, double fx, LocalizeSumm
     if (sizes[i].diameter_m &&
         tracking::WellSeenObservations(tracks[i], std::max(*sizes[i].diameter_m, floor_m), fx,
                                        options.min_visible_fraction) < options.min_visible_frames) {
-      ++summary.frames_skipped["fruit tracks never seen well (visibility rule)"];
+      ++summary.tracks_dropped_by_visibility;
       continue;
     }
     if (out != i) {

@@ -67,6 +67,7 @@ struct LocalizeSummary {
   int64_t tracks_merged_by_sphere = 0;
   int64_t tracks_merged_by_fragment = 0;
   int64_t tracks_dropped_by_count_rule = 0;
+  int64_t tracks_dropped_by_visibility = 0;  // never seen well (pipeline visibility rule)
   int64_t fruits = 0;
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;

@@ -110,6 +110,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tracks", s.tracks},
           {"tracks_merged_by_reid", s.tracks_merged_by_reid},
           {"tracks_dropped_by_count_rule", s.tracks_dropped_by_count_rule},
+          {"tracks_dropped_by_visibility", s.tracks_dropped_by_visibility},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},
           {"fruits", s.fruits},

@@ -113,6 +113,10 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
   ASSERT_EQ(shown.exit_code, 0) << Describe(shown);
   const json result = json::parse(shown.out)["result"];
   EXPECT_EQ(result["localization"]["tree_source"], "imported+gps+aligned") << result.dump();
+  // Every frame of the simulated session is usable; tracks the visibility rule drops are
+  // counted as tracks, not as skipped frames.
+  EXPECT_TRUE(result["localization"]["frames_skipped"].empty()) << result["localization"].dump();
+  EXPECT_TRUE(result["localization"].contains("tracks_dropped_by_visibility"));
   const json& georeference = result["georeference"];
   ASSERT_TRUE(georeference.contains("rms_m")) << georeference.dump();
   EXPECT_LT(georeference["rms_m"].get<double>(), 1.0);
