@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
 #include "geometry/pose.h"
 
 namespace orchard::bag {
@@ -56,6 +57,10 @@ absl::StatusOr<GpsFix> GpsFromMessage(const sensor_msgs::NavSatFix& fix) {
   }
   if (!Finite(fix.latitude, fix.longitude, fix.altitude)) {
     return absl::NotFoundError("GPS fix has a non-finite position");
+  }
+  if (std::abs(fix.latitude) > 90.0 || std::abs(fix.longitude) > 180.0) {
+    return absl::NotFoundError(absl::StrCat("GPS fix has latitude ", fix.latitude, " / longitude ",
+                                            fix.longitude, " outside [-90, 90] / [-180, 180]"));
   }
   GpsFix out;
   out.stamp_s = fix.header.stamp.toSec();

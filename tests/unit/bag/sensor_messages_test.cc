@@ -154,6 +154,9 @@ TEST(NavigationMessagesTest, OdometryImuAndGps) {
   EXPECT_DOUBLE_EQ(gps->latitude_deg, 40.15);
   EXPECT_DOUBLE_EQ(gps->position_covariance[8], 1.0);
   EXPECT_EQ(gps->covariance_type, 2);
+  fix.latitude = 95.0;  // a receiver's garbage: skipped, not passed on
+  EXPECT_TRUE(absl::IsNotFound(GpsFromMessage(fix).status()));
+  fix.latitude = 40.15;
   fix.status.status = sensor_msgs::NavSatStatus::STATUS_NO_FIX;
   EXPECT_TRUE(absl::IsNotFound(GpsFromMessage(fix).status()));
 }

@@ -109,6 +109,53 @@ TEST(SessionLocalizerTest, FramesBeforeCalibrationAreSkippedAndCounted) {
   EXPECT_EQ(result->summary.frames_skipped.at("no camera calibration yet"), 1);
 }
 
+TEST(SessionLocalizerTest, GpsFixesGeoreferenceTheMap) {
+  testing::SceneOptions so;
+  so.duration_s = 14.0;  // 7 m of track
+  const SyntheticScene scene = MakeScene(so);
+  const geometry::LocalTangentPlane plane({40.157, -76.307, 110.0});
+  Eigen::Isometry3d enu_from_map = Eigen::Isometry3d::Identity();
+  enu_from_map.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  enu_from_map.translation() = Eigen::Vector3d(5.0, -3.0, 2.0);
+  auto localizer = SessionLocalizer::Create(MaskOptions());
+  ASSERT_TRUE(localizer.ok());
+  // Fixes at 5 Hz over the poses' span, one more after it (unused), in the stream before the
+  // poses that cover them.
+  int fed = 0;
+  for (const fusion::PoseSample& p : scene.poses) {
+    if (fed++ % 2) continue;
+    const Eigen::Vector3d enu = enu_from_map * p.map_from_body.translation();
+    ASSERT_TRUE((*localizer)->AddGps({p.stamp_s, plane.ToGeodetic(enu)}).ok());
+  }
+  ASSERT_TRUE((*localizer)->AddGps({scene.poses.back().stamp_s + 5.0, plane.origin()}).ok());
+  EXPECT_EQ((*localizer)->AddGps({1.0, {91.0, 0.0, 0.0}}).code(),
+            absl::StatusCode::kInvalidArgument);
+  ASSERT_TRUE(testing::Feed(scene, localizer->get()).ok());
+  auto result = (*localizer)->Finish();
+  ASSERT_TRUE(result.ok()) << result.status();
+  ASSERT_TRUE(result->georeference.has_value()) << result->summary.georeference;
+  const int expected = (static_cast<int>(scene.poses.size()) + 1) / 2;
+  EXPECT_EQ(result->summary.gps_fixes, expected + 1);
+  EXPECT_EQ(result->georeference->fixes, expected);
+  EXPECT_NEAR(result->georeference->yaw_rad, 0.5, 1e-6);
+  EXPECT_LT(result->georeference->rms_m, 1e-6);
+  const Eigen::Vector3d tree(2.0, 1.0, 0.0);
+  EXPECT_LT((result->georeference->ToMap(plane.ToGeodetic(enu_from_map * tree)) - tree).norm(),
+            1e-4);
+  EXPECT_NE(result->summary.georeference.find("GPS georeference"), std::string::npos);
+}
+
+TEST(SessionLocalizerTest, WithoutGpsTheSummarySaysSo) {
+  const SyntheticScene scene = MakeScene();
+  auto localizer = SessionLocalizer::Create(MaskOptions());
+  ASSERT_TRUE(localizer.ok());
+  ASSERT_TRUE(testing::Feed(scene, localizer->get()).ok());
+  auto result = (*localizer)->Finish();
+  ASSERT_TRUE(result.ok());
+  EXPECT_FALSE(result->georeference.has_value());
+  EXPECT_EQ(result->summary.georeference, "no GPS fixes");
+}
+
 TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   LocalizeOptions o;
   nlohmann::json params = {{"fusion.depth_gating", false}, {"reid", {{"min_iou", 0.4}}}};
