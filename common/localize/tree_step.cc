@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -125,61 +126,73 @@ absl::StatusOr<TreeStepResult> AssignFruitTrees(const LocalizeOptions& options,
   r.fruit_tree.assign(positions.size(), "");
   std::vector<trees::TreeLayoutEntry> used;
   bool detected = false;
-  TreeLayout layout = imported;
-  const bool gps_placed =
-      imported.trees.empty() && !imported.geodetic_trees.empty() && georeference;
-  if (gps_placed) {
-    layout = PlacedByGps(imported, *georeference);
-  } else if (imported.trees.empty() && !imported.geodetic_trees.empty()) {
-    r.warnings.push_back(absl::StrCat(
-        "the imported tree layout has only lat/lon positions and this session has no GPS "
-        "georeference (",
-        georeference_note, "); detected trunks are used"));
-  }
-  if (!layout.trees.empty() && layout.in_session_frame) {
-    used = layout.trees;
+  const bool have_xy = !imported.trees.empty();
+  const bool have_geodetic = !imported.geodetic_trees.empty();
+  if (have_xy && imported.in_session_frame) {
+    used = imported.trees;
     r.source = "imported";
   } else {
+    if (have_geodetic && !georeference && !have_xy) {
+      r.warnings.push_back(absl::StrCat(
+          "the imported tree layout has only lat/lon positions and this session has no GPS "
+          "georeference (",
+          georeference_note, "); detected trunks are used"));
+    }
     ORCHARD_ASSIGN_OR_RETURN(trees::TrunkDetection found,
                              trees::DetectTrunks(map_points, options.trees.trunks));
     r.trunks_detected = static_cast<int>(found.trunks.size());
     std::vector<Eigen::Vector3d> trunks;
     for (const trees::DetectedTrunk& t : found.trunks) trunks.push_back(t.position);
-    if (!layout.trees.empty()) {
-      AlignStarts starts;
-      if (gps_placed) {
-        starts.from_centroids = false;
-        starts.search_m = options.trees.gps_search_m;
-        starts.yaws_deg = {0.0, -2.0, 2.0, -4.0, 4.0};
-      } else {
-        starts.max_shift_trees = options.trees.max_shift_trees;
-        starts.yaws_deg = {0.0, -5.0, 5.0, -10.0, 10.0, -15.0, 15.0, -20.0, 20.0};
-      }
+    auto try_align = [&](const std::vector<trees::TreeLayoutEntry>& start_layout,
+                         const AlignStarts& starts, const std::string& source) {
       absl::StatusOr<trees::LayoutAlignment> aligned =
-          AlignMultiStart(layout.trees, trunks, options.trees.align, starts);
-      const std::string imported_as = gps_placed ? "imported+gps" : "imported";
+          AlignMultiStart(start_layout, trunks, options.trees.align, starts);
       if (aligned.ok() &&
           aligned->matches >= std::min<int>(options.trees.align.min_matches,
-                                            static_cast<int>(layout.trees.size()))) {
+                                            static_cast<int>(start_layout.size()))) {
         used = aligned->aligned;
-        r.source = imported_as + "+aligned";
+        r.source = source;
         r.warnings.push_back(absl::StrFormat(
             "imported layout aligned to %d of %d detected trunks (rms %.2f m, yaw %.1f deg)",
             aligned->matches, trunks.size(), aligned->rms_m, aligned->yaw * 180.0 / M_PI));
-      } else if (gps_placed) {
-        used = layout.trees;
-        r.source = imported_as;
-        r.warnings.push_back(absl::StrFormat(
-            "the lat/lon tree layout could not be aligned to this session's trunks (%s); it is "
-            "placed by GPS alone (fix rms %.2f m)",
-            aligned.ok() ? "too few matches" : std::string(aligned.status().message()),
-            georeference->rms_m));
-      } else {
-        r.warnings.push_back(
-            absl::StrCat("the imported tree layout could not be aligned to this session's trunks (",
-                         aligned.ok() ? "too few matches" : std::string(aligned.status().message()),
-                         "); detected trunks are used"));
+        return absl::OkStatus();
       }
+      return aligned.ok() ? absl::NotFoundError("too few matches") : aligned.status();
+    };
+    // 1. Placed by this session's GPS (a lat/lon layout, or an x/y layout of a georeferenced
+    //    first session), then aligned to the trunks near where the GPS puts it.
+    std::optional<TreeLayout> placed;
+    absl::Status gps_alignment = absl::OkStatus();
+    if (have_geodetic && georeference) {
+      placed = PlacedByGps(imported, *georeference);
+      AlignStarts starts;
+      starts.from_centroids = false;
+      starts.search_m = options.trees.gps_search_m;
+      starts.yaws_deg = {0.0, -2.0, 2.0, -4.0, 4.0};
+      gps_alignment = try_align(placed->trees, starts, "imported+gps+aligned");
+    }
+    // 2. An x/y layout of another session, aligned from the centroids with whole-tree shifts and
+    //    yaws up to 20 deg.
+    absl::Status xy_alignment = absl::OkStatus();
+    if (used.empty() && have_xy) {
+      AlignStarts starts;
+      starts.max_shift_trees = options.trees.max_shift_trees;
+      starts.yaws_deg = {0.0, -5.0, 5.0, -10.0, 10.0, -15.0, 15.0, -20.0, 20.0};
+      xy_alignment = try_align(imported.trees, starts, "imported+aligned");
+    }
+    // 3. Where the GPS alone puts it.
+    if (used.empty() && placed) {
+      used = placed->trees;
+      r.source = "imported+gps";
+      r.warnings.push_back(absl::StrFormat(
+          "the tree layout could not be aligned to this session's trunks (%s); it is placed by "
+          "GPS alone (fix rms %.2f m)",
+          std::string(gps_alignment.message()), georeference->rms_m));
+    }
+    if (used.empty() && have_xy) {
+      r.warnings.push_back(
+          absl::StrCat("the imported tree layout could not be aligned to this session's trunks (",
+                       xy_alignment.message(), "); detected trunks are used"));
     }
     if (used.empty() && !trunks.empty()) {
       trees::LayoutOptions lo = options.trees.layout;

@@ -64,6 +64,19 @@ absl::StatusOr<InspectedBag> Inspect(const store::BagRecord& record, store::Blob
   return InspectedBag{record, std::move(*summary), std::move(assessment)};
 }
 
+geometry::Georeference ToGeoreference(const store::SessionGeoreference& r) {
+  geometry::Georeference g;
+  g.plane = geometry::LocalTangentPlane({r.origin_lat, r.origin_lon, r.origin_alt_m});
+  g.yaw_rad = r.yaw_rad;
+  g.enu_from_map.linear() =
+      Eigen::AngleAxisd(r.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  g.enu_from_map.translation() = Eigen::Vector3d(r.east_m, r.north_m, r.up_m);
+  g.rms_m = r.rms_m;
+  g.fixes = static_cast<int>(r.fixes);
+  g.inliers = static_cast<int>(r.inliers);
+  return g;
+}
+
 // The orchard's imported layout; in the session's own frame when no earlier session exists.
 absl::StatusOr<localize::TreeLayout> LoadLayout(store::Store& st, const store::SessionRecord& s,
                                                 std::vector<std::string>* warnings) {
@@ -85,14 +98,27 @@ absl::StatusOr<localize::TreeLayout> LoadLayout(store::Store& st, const store::S
                                      " imported trees have only lat/lon and are not used (the "
                                      "rest of the layout has map positions)"));
   }
-  if (!layout.trees.empty()) layout.geodetic_trees.clear();
+  if (!layout.trees.empty()) layout.geodetic_trees.clear();  // x/y wins; see below
   store::PageSpec page;
   page.limit = 100000;
   ORCHARD_ASSIGN_OR_RETURN(std::vector<store::SessionRecord> sessions,
                            st.ListSessions(s.orchard_id, {}, page));
+  auto earlier = [](const store::SessionRecord& a, const store::SessionRecord& b) {
+    return a.date < b.date || (a.date == b.date && a.id < b.id);
+  };
+  const store::SessionRecord* first = nullptr;  // the orchard's first session, when not this one
   for (const store::SessionRecord& other : sessions) {
-    if (other.id != s.id && (other.date < s.date || (other.date == s.date && other.id < s.id))) {
-      layout.in_session_frame = false;
+    if (other.id != s.id && earlier(other, s) && (!first || earlier(other, *first))) {
+      first = &other;
+    }
+  }
+  layout.in_session_frame = first == nullptr;
+  // An x/y layout in a georeferenced first session's frame also goes on the earth, so this
+  // session's GPS can place it whatever the heading of the walk.
+  if (first && first->georeference && !layout.trees.empty()) {
+    const geometry::Georeference g = ToGeoreference(*first->georeference);
+    for (const trees::TreeLayoutEntry& t : layout.trees) {
+      layout.geodetic_trees.push_back({t.id, t.row, g.ToGeodetic(t.position)});
     }
   }
   return layout;

@@ -17,7 +17,54 @@ namespace {
 
 using nlohmann::json;
 
-class SimulatorBagTest : public ServerTest {};
+class SimulatorBagTest : public ServerTest {
+ protected:
+  // Uploads a simulated session's bags to `orchard` and returns its job's result.
+  json UploadSession(const std::string& sim_dir, const json& session, const std::string& orchard) {
+    std::vector<std::string> args = {"--json", "upload"};
+    for (const json& bag : session["bags"]) args.push_back(sim_dir + "/" + bag.get<std::string>());
+    args.insert(args.end(), {"--orchard", orchard, "--date", session["date"], "--wait"});
+    const CliResult up = RunCliAgainst(*server_, args);
+    EXPECT_EQ(up.exit_code, 0) << Describe(up);
+    if (up.exit_code != 0) return json::object();
+    const json uploaded = json::parse(up.out);
+    EXPECT_EQ(uploaded["state"], "succeeded");
+    const CliResult shown =
+        RunCliAgainst(*server_, {"--json", "jobs", "show", uploaded["job"].get<std::string>()});
+    EXPECT_EQ(shown.exit_code, 0) << Describe(shown);
+    return json::parse(shown.out)["result"];
+  }
+};
+
+// How many of a session's exported fruits carry the tree whose truth trunk is nearest to them
+// (x-y, world frame): a layout placed one tree off, or back to front, disagrees for most.
+int FruitsOnTheirNearestTree(const json& truth, const json& truth_session, const json& fruits) {
+  const json& w = truth_session["world_from_odom"];
+  int agree = 0;
+  for (const json& f : fruits) {
+    if (!f["tree"].is_string()) continue;
+    const json& p = f["position"];
+    double world[2];
+    for (int r = 0; r < 2; ++r) {
+      world[r] = w[r][3].get<double>();
+      for (int c = 0; c < 3; ++c) world[r] += w[r][c].get<double>() * p[c].get<double>();
+    }
+    std::string nearest;
+    double best = 1e9;
+    for (const json& t : truth["trees"]) {
+      const double d = std::hypot(world[0] - t["position"][0].get<double>(),
+                                  world[1] - t["position"][1].get<double>());
+      if (d < best) best = d, nearest = t["id"];
+    }
+    agree += nearest == f["tree"].get<std::string>();
+  }
+  return agree;
+}
+
+json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
 
 // The tiny scenario (3 trees, ~60 observable fruits per session) with its simulated detector's
 // masks. Bounds are looser than the accuracy targets of the row/season benchmark (BENCHMARK.md):
@@ -96,22 +143,10 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
   const CliResult imported =
       RunCliAgainst(*server_, {"trees", "import", "--orchard", "geo", out + "/trees_latlon.csv"});
   ASSERT_EQ(imported.exit_code, 0) << Describe(imported);
-  std::ifstream truth_file(out + "/ground_truth.json");
-  const json truth = json::parse(truth_file);
+  const json truth = ReadJson(out + "/ground_truth.json");
   ASSERT_EQ(truth["sessions"].size(), 1u);
   const json& session = truth["sessions"][0];
-  std::vector<std::string> args = {"--json", "upload"};
-  for (const json& bag : session["bags"]) args.push_back(out + "/" + bag.get<std::string>());
-  args.insert(args.end(), {"--orchard", "geo", "--date", session["date"], "--wait"});
-  const CliResult up = RunCliAgainst(*server_, args);
-  ASSERT_EQ(up.exit_code, 0) << Describe(up);
-  const json uploaded = json::parse(up.out);
-  ASSERT_EQ(uploaded["state"], "succeeded");
-
-  const CliResult shown =
-      RunCliAgainst(*server_, {"--json", "jobs", "show", uploaded["job"].get<std::string>()});
-  ASSERT_EQ(shown.exit_code, 0) << Describe(shown);
-  const json result = json::parse(shown.out)["result"];
+  const json result = UploadSession(out, session, "geo");
   EXPECT_EQ(result["localization"]["tree_source"], "imported+gps+aligned") << result.dump();
   // Every frame of the simulated session is usable; tracks the visibility rule drops are
   // counted as tracks, not as skipped frames.
@@ -122,40 +157,19 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
   EXPECT_LT(georeference["rms_m"].get<double>(), 1.0);
   EXPECT_GE(georeference["inliers"].get<int>(), georeference["fixes"].get<int>() * 8 / 10);
 
-  // Each fruit's tree against the truth trunk nearest to it (x-y, world frame): a layout placed
-  // one tree off would disagree for most fruits.
-  const json& w = session["world_from_odom"];
-  std::vector<std::pair<std::string, std::array<double, 2>>> trunks;
-  for (const json& t : truth["trees"]) {
-    trunks.push_back({t["id"], {t["position"][0].get<double>(), t["position"][1].get<double>()}});
-  }
   const std::string exported = ScratchFile("export.json");
   const CliResult exp = RunCliAgainst(
       *server_, {"export", "--orchard", "geo", "--format", "json", "--out", exported});
   ASSERT_EQ(exp.exit_code, 0) << Describe(exp);
-  std::ifstream export_file(exported);
-  const json fruits = json::parse(export_file)["sessions"][0]["fruits"];
+  const json fruits = ReadJson(exported)["sessions"][0]["fruits"];
   ASSERT_GE(fruits.size(), 20u);
-  int agree = 0;
   std::set<std::string> trees_used;
   for (const json& f : fruits) {
     ASSERT_TRUE(f["tree"].is_string()) << f.dump();
     trees_used.insert(f["tree"].get<std::string>());
-    const json& p = f["position"];
-    double world[2];
-    for (int r = 0; r < 2; ++r) {
-      world[r] = w[r][3].get<double>();
-      for (int c = 0; c < 3; ++c) world[r] += w[r][c].get<double>() * p[c].get<double>();
-    }
-    std::string nearest;
-    double best = 1e9;
-    for (const auto& [id, xy] : trunks) {
-      const double d = std::hypot(world[0] - xy[0], world[1] - xy[1]);
-      if (d < best) best = d, nearest = id;
-    }
-    agree += nearest == f["tree"].get<std::string>();
   }
-  EXPECT_EQ(trees_used.size(), trunks.size());
+  const int agree = FruitsOnTheirNearestTree(truth, session, fruits);
+  EXPECT_EQ(trees_used.size(), truth["trees"].size());
   EXPECT_GE(agree, static_cast<int>(fruits.size()) * 9 / 10) << agree << " of " << fruits.size();
 
   // The session carries its georeference; GeoJSON puts every fruit within a canopy's reach of
@@ -180,8 +194,7 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
   const CliResult geo = RunCliAgainst(
       *server_, {"export", "--orchard", "geo", "--format", "geojson", "--out", geojson});
   ASSERT_EQ(geo.exit_code, 0) << Describe(geo);
-  std::ifstream geo_file(geojson);
-  const json features = json::parse(geo_file)["features"];
+  const json features = ReadJson(geojson)["features"];
   ASSERT_EQ(features.size(), fruits.size());
   for (const json& f : features) {
     const std::string tree = f["properties"]["tree"];
@@ -190,6 +203,39 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
     const json& c = f["geometry"]["coordinates"];
     const Eigen::Vector3d enu = plane.ToEnu({c[1].get<double>(), c[0].get<double>(), 0.0});
     EXPECT_LT(enu.head<2>().norm(), 1.5) << f.dump();
+  }
+}
+
+// An x/y layout in the first session's frame: the first session uses it as is, the next one
+// places it by the first session's and its own GPS, then aligns it to its trunks.
+TEST_F(SimulatorBagTest, XyTreeLayoutOfTheFirstSessionIsPlacedByGpsInTheNext) {
+  const std::string out = ScratchFile("sim");
+  const CliResult sim =
+      RunProgram({ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", "3", "--out", out}, {},
+                 std::chrono::seconds(300));
+  ASSERT_EQ(sim.exit_code, 0) << Describe(sim);
+  const CliResult imported =
+      RunCliAgainst(*server_, {"trees", "import", "--orchard", "xy", out + "/trees.csv"});
+  ASSERT_EQ(imported.exit_code, 0) << Describe(imported);
+  const json truth = ReadJson(out + "/ground_truth.json");
+  ASSERT_EQ(truth["sessions"].size(), 2u);
+  const json first = UploadSession(out, truth["sessions"][0], "xy");
+  EXPECT_EQ(first["localization"]["tree_source"], "imported");
+  const json second = UploadSession(out, truth["sessions"][1], "xy");
+  EXPECT_EQ(second["localization"]["tree_source"], "imported+gps+aligned") << second.dump();
+
+  const std::string exported = ScratchFile("export.json");
+  const CliResult exp =
+      RunCliAgainst(*server_, {"export", "--orchard", "xy", "--format", "json", "--out", exported});
+  ASSERT_EQ(exp.exit_code, 0) << Describe(exp);
+  const json sessions = ReadJson(exported)["sessions"];
+  ASSERT_EQ(sessions.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k);
+    const json& fruits = sessions[k]["fruits"];
+    ASSERT_GE(fruits.size(), 20u);
+    const int agree = FruitsOnTheirNearestTree(truth, truth["sessions"][k], fruits);
+    EXPECT_GE(agree, static_cast<int>(fruits.size()) * 9 / 10) << agree << " of " << fruits.size();
   }
 }
 

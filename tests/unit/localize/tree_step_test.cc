@@ -139,6 +139,35 @@ TEST(TreeStepTest, LatLonLayoutIsPlacedByGpsThenAlignedToTheTrunks) {
   EXPECT_NE(alone->warnings.back().find("placed by GPS alone"), std::string::npos);
 }
 
+// A layout in the first session's frame, this session walked from the other end (180 deg):
+// the multi-start alignment (yaws up to 20 deg) cannot find it, the GPS placement can.
+TEST(TreeStepTest, LayoutOfAGeoreferencedFirstSessionIsPlacedByGpsWhateverTheHeading) {
+  const std::vector<Eigen::Vector2d> trunks = {{0, 0}, {1.2, 0}, {2.4, 0}, {3.6, 0}};
+  std::vector<Eigen::Vector3d> fruits;
+  for (const Eigen::Vector2d& t : trunks) fruits.emplace_back(t.x() + 0.1, t.y() - 0.4, -0.3);
+  const GeoSession session;
+  TreeLayout layout = session.LatLon(trunks);  // the first session's georeference applied
+  const Eigen::Rotation2Dd reversed(M_PI);
+  for (size_t i = 0; i < trunks.size(); ++i) {
+    const Eigen::Vector2d first = reversed * trunks[i] + Eigen::Vector2d(3.0, 0.5);
+    layout.trees.push_back({layout.geodetic_trees[i].id, "R1", {first.x(), first.y(), -1.5}});
+  }
+  layout.in_session_frame = false;
+  const geometry::Georeference georeference = session.Fit(Eigen::Vector3d(0.2, -0.3, 0.0));
+  auto placed = AssignFruitTrees(LocalizeOptions(), OrchardMap(trunks), layout, fruits,
+                                 Eigen::Vector2d::Zero(), &georeference);
+  ASSERT_TRUE(placed.ok()) << placed.status();
+  EXPECT_EQ(placed->source, "imported+gps+aligned");
+  EXPECT_EQ(placed->fruit_tree, (std::vector<std::string>{"T01", "T02", "T03", "T04"}));
+
+  auto without_gps = AssignFruitTrees(LocalizeOptions(), OrchardMap(trunks), layout, fruits,
+                                      Eigen::Vector2d::Zero(), nullptr, "no GPS fixes");
+  ASSERT_TRUE(without_gps.ok()) << without_gps.status();
+  // Without GPS the symmetric row aligns back to front: every id is wrong.
+  EXPECT_EQ(without_gps->source, "imported+aligned");
+  EXPECT_EQ(without_gps->fruit_tree, (std::vector<std::string>{"T04", "T03", "T02", "T01"}));
+}
+
 TEST(TreeStepTest, LatLonLayoutWithoutGpsFallsBackToTrunksAndSaysWhy) {
   const std::vector<Eigen::Vector2d> trunks = {{0, 0}, {1.2, 0}, {2.4, 0}};
   const GeoSession session;
