@@ -19,6 +19,17 @@ using nlohmann::json;
 
 class SimulatorBagTest : public ServerTest {
  protected:
+  // Runs orchard-sim --scenario tiny into a scratch directory; returns it ("" on failure).
+  std::string SimulateTiny(const std::string& seed, std::vector<std::string> sets = {}) {
+    const std::string out = ScratchFile("sim");
+    std::vector<std::string> args = {ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", seed};
+    for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
+    args.insert(args.end(), {"--out", out});
+    const CliResult sim = RunProgram(args, {}, std::chrono::seconds(300));
+    EXPECT_EQ(sim.exit_code, 0) << Describe(sim);
+    return sim.exit_code == 0 ? out : "";
+  }
+
   // Uploads a simulated session's bags to `orchard` and returns its job's result.
   json UploadSession(const std::string& sim_dir, const json& session, const std::string& orchard) {
     std::vector<std::string> args = {"--json", "upload"};
@@ -74,11 +85,8 @@ constexpr double kMaxMedianPositionErrorM = 0.03;
 constexpr double kMaxSizeMaeCm = 1.0;
 
 TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
-  const std::string out = ScratchFile("sim");
-  const CliResult sim =
-      RunProgram({ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", "1", "--out", out}, {},
-                 std::chrono::seconds(300));
-  ASSERT_EQ(sim.exit_code, 0) << Describe(sim);
+  const std::string out = SimulateTiny("1");
+  ASSERT_FALSE(out.empty());
   std::ifstream truth_file(out + "/ground_truth.json");
   const json truth = json::parse(truth_file);
   ASSERT_EQ(truth["sessions"].size(), 2u);
@@ -135,11 +143,8 @@ TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
 // A layout imported as lat/lon is placed by the session's GPS fixes and aligned to its trunks:
 // fruits carry the layout's tree ids, per tree as many as the truth has.
 TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
-  const std::string out = ScratchFile("sim");
-  const CliResult sim = RunProgram(
-      {ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", "2", "--set", "sessions=1", "--out", out},
-      {}, std::chrono::seconds(300));
-  ASSERT_EQ(sim.exit_code, 0) << Describe(sim);
+  const std::string out = SimulateTiny("2", {"sessions=1"});
+  ASSERT_FALSE(out.empty());
   const CliResult imported =
       RunCliAgainst(*server_, {"trees", "import", "--orchard", "geo", out + "/trees_latlon.csv"});
   ASSERT_EQ(imported.exit_code, 0) << Describe(imported);
@@ -209,11 +214,8 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
 // An x/y layout in the first session's frame: the first session uses it as is, the next one
 // places it by the first session's and its own GPS, then aligns it to its trunks.
 TEST_F(SimulatorBagTest, XyTreeLayoutOfTheFirstSessionIsPlacedByGpsInTheNext) {
-  const std::string out = ScratchFile("sim");
-  const CliResult sim =
-      RunProgram({ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", "3", "--out", out}, {},
-                 std::chrono::seconds(300));
-  ASSERT_EQ(sim.exit_code, 0) << Describe(sim);
+  const std::string out = SimulateTiny("3");
+  ASSERT_FALSE(out.empty());
   const CliResult imported =
       RunCliAgainst(*server_, {"trees", "import", "--orchard", "xy", out + "/trees.csv"});
   ASSERT_EQ(imported.exit_code, 0) << Describe(imported);
