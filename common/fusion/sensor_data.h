@@ -29,10 +29,11 @@ struct CameraFrame {
   std::optional<cv::Mat> labels;  // CV_16UC1 label image (0 background), same size
 };
 
-// One GNSS fix of the antenna (taken to sit at the body origin).
+// One GNSS fix of the antenna.
 struct GpsSample {
   double stamp_s = 0.0;
   geometry::Geodetic fix;
+  Eigen::Vector3d antenna_in_body = Eigen::Vector3d::Zero();  // the lever arm
 };
 
 // One odometry pose: map (session odometry frame) from body.

@@ -319,7 +319,7 @@ class SessionLocalizer::Impl {
            pending_gps_.front().stamp_s <= trajectory_.latest_stamp_s()) {
       const fusion::GpsSample& g = pending_gps_.front();
       if (g.stamp_s >= trajectory_.first_stamp_s()) {
-        gps_pairs_.push_back({trajectory_.AtClamped(g.stamp_s).translation(), g.fix});
+        gps_pairs_.push_back({trajectory_.AtClamped(g.stamp_s) * g.antenna_in_body, g.fix});
       }
       pending_gps_.pop_front();
     }

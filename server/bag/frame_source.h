@@ -104,6 +104,7 @@ struct ImuSample {
 // sensor_msgs/NavSatFix with a fix (messages without one are skipped).
 struct GpsFix {
   double stamp_s = 0.0;
+  std::string frame_id;  // the antenna's frame (header.frame_id)
   double latitude_deg = 0.0;
   double longitude_deg = 0.0;
   double altitude_m = 0.0;

@@ -64,6 +64,7 @@ absl::StatusOr<GpsFix> GpsFromMessage(const sensor_msgs::NavSatFix& fix) {
   }
   GpsFix out;
   out.stamp_s = fix.header.stamp.toSec();
+  out.frame_id = fix.header.frame_id;
   out.latitude_deg = fix.latitude;
   out.longitude_deg = fix.longitude;
   out.altitude_m = fix.altitude;

@@ -116,7 +116,14 @@ absl::Status LocalizeSink::OnPose(const fusion::PoseSample& pose) {
 }
 
 absl::Status LocalizeSink::OnGps(const bag::GpsFix& fix) {
-  return localizer_->AddGps({fix.stamp_s, {fix.latitude_deg, fix.longitude_deg, fix.altitude_m}});
+  fusion::GpsSample sample{fix.stamp_s, {fix.latitude_deg, fix.longitude_deg, fix.altitude_m}};
+  // The antenna's lever arm from /tf_static when the fix's frame is in it (else the body origin).
+  if (!fix.frame_id.empty() && fix.frame_id != frames_.body) {
+    if (std::optional<geometry::Pose> p = Lookup(frames_.body, fix.frame_id)) {
+      sample.antenna_in_body = p->translation();
+    }
+  }
+  return localizer_->AddGps(sample);
 }
 
 absl::Status LocalizeSink::OnScan(fusion::LidarScan scan) {

@@ -143,6 +143,7 @@ TEST(NavigationMessagesTest, OdometryImuAndGps) {
 
   sensor_msgs::NavSatFix fix;
   fix.header.stamp = ros::Time(9, 0);
+  fix.header.frame_id = "gps_link";
   fix.status.status = sensor_msgs::NavSatStatus::STATUS_FIX;
   fix.latitude = 40.15;
   fix.longitude = -76.3;
@@ -152,6 +153,7 @@ TEST(NavigationMessagesTest, OdometryImuAndGps) {
   absl::StatusOr<GpsFix> gps = GpsFromMessage(fix);
   ASSERT_TRUE(gps.ok()) << gps.status();
   EXPECT_DOUBLE_EQ(gps->latitude_deg, 40.15);
+  EXPECT_EQ(gps->frame_id, "gps_link");
   EXPECT_DOUBLE_EQ(gps->position_covariance[8], 1.0);
   EXPECT_EQ(gps->covariance_type, 2);
   fix.latitude = 95.0;  // a receiver's garbage: skipped, not passed on

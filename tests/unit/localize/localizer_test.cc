@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "localize/options_table.h"
 #include "tests/unit/localize/synthetic_scene.h"
 
@@ -143,6 +145,35 @@ TEST(SessionLocalizerTest, GpsFixesGeoreferenceTheMap) {
   EXPECT_LT((result->georeference->ToMap(plane.ToGeodetic(enu_from_map * tree)) - tree).norm(),
             1e-4);
   EXPECT_NE(result->summary.georeference.find("GPS georeference"), std::string::npos);
+}
+
+// The antenna 0.4 m ahead of and 1.1 m above the body origin: with the lever arm the fit is
+// exact, without it the map is off by the arm.
+TEST(SessionLocalizerTest, GpsLeverArmIsApplied) {
+  testing::SceneOptions so;
+  so.duration_s = 14.0;
+  const SyntheticScene scene = MakeScene(so);
+  const geometry::LocalTangentPlane plane({40.157, -76.307, 110.0});
+  const Eigen::Vector3d lever(0.4, 0.0, 1.1);
+  auto fit = [&](bool with_lever) -> std::optional<geometry::Georeference> {
+    auto localizer = SessionLocalizer::Create(MaskOptions());
+    EXPECT_TRUE(localizer.ok());
+    for (const fusion::PoseSample& p : scene.poses) {
+      fusion::GpsSample g{p.stamp_s, plane.ToGeodetic(p.map_from_body * lever)};
+      if (with_lever) g.antenna_in_body = lever;
+      EXPECT_TRUE((*localizer)->AddGps(g).ok());
+    }
+    EXPECT_TRUE(testing::Feed(scene, localizer->get()).ok());
+    auto result = (*localizer)->Finish();
+    EXPECT_TRUE(result.ok());
+    return result.ok() ? result->georeference : std::nullopt;
+  };
+  const std::optional<geometry::Georeference> with = fit(true), without = fit(false);
+  ASSERT_TRUE(with && without);
+  const Eigen::Vector3d tree(2.0, 1.0, 0.0);
+  const geometry::Geodetic where = plane.ToGeodetic(tree);  // enu_from_map = identity
+  EXPECT_LT((with->ToMap(where) - tree).norm(), 1e-4);
+  EXPECT_NEAR((without->ToMap(where) - tree).norm(), lever.norm(), 0.05);
 }
 
 TEST(SessionLocalizerTest, WithoutGpsTheSummarySaysSo) {
