@@ -91,7 +91,8 @@ void AddExportCommand(CLI::App& app, const GlobalOptions& global, CommandAction&
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = app.add_subcommand("export", "export an orchard's sessions, fruits, identities");
   cmd->add_option("--orchard", args->orchard, "orchard name")->required();
-  cmd->add_option("--format", args->format, "output format")
+  cmd->add_option("--format", args->format,
+                  "json, csv, geojson (WGS84 lon/lat; sessions with GPS only) or ply (point cloud)")
       ->check(CLI::IsMember({"json", "csv", "geojson", "ply"}))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output file ('-': stdout)")->capture_default_str();
