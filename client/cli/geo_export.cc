@@ -1,31 +1,22 @@
 #include "client/cli/geo_export.h"
 
-#include <Eigen/Geometry>
 #include <array>
 #include <cstdio>
 #include <optional>
 
 #include "absl/strings/str_cat.h"
-#include "geometry/geodetic.h"
+#include "geometry/georeference.h"
 
 namespace orchard::cli {
 namespace {
 
 namespace v1 = ::orchard::v1;
 
-struct SessionFrame {
-  geometry::LocalTangentPlane plane;
-  Eigen::Isometry3d enu_from_map;
-};
-
-std::optional<SessionFrame> FrameOf(const v1::Session& s) {
+std::optional<geometry::Georeference> FrameOf(const v1::Session& s) {
   if (!s.has_georeference()) return std::nullopt;
   const v1::Georeference& g = s.georeference();
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::AngleAxisd(g.yaw_rad(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  t.translation() << g.east_m(), g.north_m(), g.up_m();
-  return SessionFrame{
-      geometry::LocalTangentPlane({g.origin_lat(), g.origin_lon(), g.origin_alt_m()}), t};
+  return geometry::Georeference::FromYawShift({g.origin_lat(), g.origin_lon(), g.origin_alt_m()},
+                                              g.yaw_rad(), {g.east_m(), g.north_m(), g.up_m()});
 }
 
 Eigen::Vector3d Position(const v1::Fruit& f) {
@@ -44,14 +35,14 @@ absl::StatusOr<GeoJsonExport> ExportToGeoJson(const v1::ExportResponse& response
   bool any = false;
   for (const v1::ExportSession& es : response.sessions()) {
     if (es.fruits().empty()) continue;
-    const std::optional<SessionFrame> frame = FrameOf(es.session());
+    const std::optional<geometry::Georeference> frame = FrameOf(es.session());
     if (!frame) {
       out.skipped.push_back(Label(es.session()));
       continue;
     }
     any = true;
     for (const v1::Fruit& f : es.fruits()) {
-      const geometry::Geodetic g = frame->plane.ToGeodetic(frame->enu_from_map * Position(f));
+      const geometry::Geodetic g = frame->ToGeodetic(Position(f));
       nlohmann::ordered_json properties = {{"session", es.session().id()},
                                            {"date", es.session().date()},
                                            {"diameter_m", f.diameter_m()},
@@ -93,7 +84,7 @@ void WriteExportPly(const v1::ExportResponse& response, std::ostream& out) {
   for (const v1::ExportSession& es : response.sessions()) {
     if (es.fruits().empty()) continue;
     vertices += es.fruits_size();
-    const std::optional<SessionFrame> frame = FrameOf(es.session());
+    const std::optional<geometry::Georeference> frame = FrameOf(es.session());
     all_georeferenced = all_georeferenced && frame.has_value();
     if (frame && !common) common = frame->plane;
   }
@@ -117,12 +108,12 @@ void WriteExportPly(const v1::ExportResponse& response, std::ostream& out) {
          "end_header\n";
   index = 0;
   for (const v1::ExportSession& es : response.sessions()) {
-    const std::optional<SessionFrame> frame = FrameOf(es.session());
+    const std::optional<geometry::Georeference> frame = FrameOf(es.session());
     const auto& colour = kPalette[index % kPalette.size()];
     for (const v1::Fruit& f : es.fruits()) {
       Eigen::Vector3d p = Position(f);
       if (all_georeferenced && common) {
-        p = common->ToEnu(frame->plane.ToGeodetic(frame->enu_from_map * p));
+        p = common->ToEnu(frame->ToGeodetic(p));
       }
       char line[160];
       std::snprintf(line, sizeof(line), "%.4f %.4f %.4f %.4f %d %d %d %d\n", p.x(), p.y(), p.z(),

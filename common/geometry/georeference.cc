@@ -60,6 +60,16 @@ Geodetic Georeference::ToGeodetic(const Eigen::Vector3d& map) const {
   return plane.ToGeodetic(enu_from_map * map);
 }
 
+Georeference Georeference::FromYawShift(const Geodetic& origin, double yaw_rad,
+                                        const Eigen::Vector3d& shift) {
+  Georeference g;
+  g.plane = LocalTangentPlane(origin);
+  g.yaw_rad = yaw_rad;
+  g.enu_from_map.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  g.enu_from_map.translation() = shift;
+  return g;
+}
+
 std::string Georeference::BriefReport() const {
   return absl::StrFormat(
       "GPS georeference: %d of %d fixes, rms %.2f m, track %.0f m, yaw %.1f deg, origin %.6f "
@@ -130,11 +140,11 @@ absl::StatusOr<Georeference> FitGeoreference(const std::vector<GeoFixPair>& pair
     inlier_dz.push_back(dz[i]);
   }
   g.rms_m = std::sqrt(sum / std::max(1, g.inliers));
-  g.yaw_rad = std::atan2(enu_from_map_2d.linear()(1, 0), enu_from_map_2d.linear()(0, 0));
-  g.enu_from_map = Eigen::Isometry3d::Identity();
-  g.enu_from_map.linear() =
-      Eigen::AngleAxisd(g.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  g.enu_from_map.translation() << enu_from_map_2d.translation(), Median(inlier_dz);
+  const Georeference placed = Georeference::FromYawShift(
+      g.plane.origin(), std::atan2(enu_from_map_2d.linear()(1, 0), enu_from_map_2d.linear()(0, 0)),
+      {enu_from_map_2d.translation().x(), enu_from_map_2d.translation().y(), Median(inlier_dz)});
+  g.yaw_rad = placed.yaw_rad;
+  g.enu_from_map = placed.enu_from_map;
   return g;
 }
 

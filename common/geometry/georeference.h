@@ -49,6 +49,10 @@ struct Georeference {
   Eigen::Vector3d ToMap(const Geodetic& g) const;
   Geodetic ToGeodetic(const Eigen::Vector3d& map) const;
   std::string BriefReport() const;
+
+  // A stored one: ENU about `origin`, enu_from_map = a yaw about the vertical, then `shift`.
+  static Georeference FromYawShift(const Geodetic& origin, double yaw_rad,
+                                   const Eigen::Vector3d& shift);
 };
 
 // Errors: invalid options (InvalidArgument); too few fixes or too short a track

@@ -65,12 +65,8 @@ absl::StatusOr<InspectedBag> Inspect(const store::BagRecord& record, store::Blob
 }
 
 geometry::Georeference ToGeoreference(const store::SessionGeoreference& r) {
-  geometry::Georeference g;
-  g.plane = geometry::LocalTangentPlane({r.origin_lat, r.origin_lon, r.origin_alt_m});
-  g.yaw_rad = r.yaw_rad;
-  g.enu_from_map.linear() =
-      Eigen::AngleAxisd(r.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  g.enu_from_map.translation() = Eigen::Vector3d(r.east_m, r.north_m, r.up_m);
+  geometry::Georeference g = geometry::Georeference::FromYawShift(
+      {r.origin_lat, r.origin_lon, r.origin_alt_m}, r.yaw_rad, {r.east_m, r.north_m, r.up_m});
   g.rms_m = r.rms_m;
   g.fixes = static_cast<int>(r.fixes);
   g.inliers = static_cast<int>(r.inliers);
