@@ -1,5 +1,6 @@
 #include "client/cli/geo_export.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <optional>
