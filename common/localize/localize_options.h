@@ -88,16 +88,22 @@ struct LocalizeOptions {
   segmentation::SegmenterOptions segmentation;
   fusion::PointWindowOptions window;
   // (ours) Scan-to-map registration that removes odometry drift (both sides of a row agree).
-  // With an odometry prior of 2 mm / 0.1 mrad per scan: without it the correction walked ~1 m
+  // With an odometry prior of 6 mm / 0.1 mrad per scan: without it the correction walked ~1 m
   // along a 40 m row (tuning seed row 404) and the two passes disagreed (count +37.7 % ->
   // +16.8 %); on row 101 it halved the position median (1.6 -> 0.8 cm). The rotation prior was
   // 0.5 mrad until the return pass of a 40 m row was found turning 2 deg in its last 30 s (the
   // pass registers to its own recent scans more than to the other side's trunk faces): 0.1 mrad
   // (8 x a 1 deg / 100 m heading drift at 0.75 m/s and 10 scans/s) took row 404 from
-  // +4.3 to +1.6 % (duplicates 71 -> 18, position median 2.4 -> 2.1 cm).
+  // +4.3 to +1.6 % (duplicates 71 -> 18, position median 2.4 -> 2.1 cm). The translation prior
+  // was 2 mm until the full-size season (2 rows x 30 trees) showed the correction lagging ~15 s
+  // behind the offset that appears when the walk comes round a row end, drawing the row twice:
+  // 6 mm on the tuning season 11 took 07-04 from +24.0 to +8.6 % and 08-13 from +7.5 to -5.3 %
+  // (batch MAE 43.4 -> 7.3 %); 05-24 -6.8 -> -8.3 %. Short rows move by noise (row 101
+  // +1.3 -> +1.2 % over the sessions, row 404 +1.6 -> +1.0 %, season 11 at 10 trees May -10.0 ->
+  // -11.2 %, June -6.7 -> -9.6 %, later sessions 0.5-1.1 points better).
   fusion::PoseCorrectorOptions pose_correction = [] {
     fusion::PoseCorrectorOptions p;
-    p.prior_translation_m = 0.002;
+    p.prior_translation_m = 0.006;
     p.prior_rotation_rad = 0.0001;
     return p;
   }();

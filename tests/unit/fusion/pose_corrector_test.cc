@@ -57,6 +57,8 @@ geometry::Pose Drift(double t) {
 
 geometry::Pose OdometryPose(double t) { return Drift(t) * TruthPose(t); }
 
+using PoseFn = geometry::Pose (*)(double);
+
 // The scene: ground z = 0, a row of trunks (y = 0, every metre), posts, two walls along the
 // row at y = +-8 with bumps, and a wall across at x = 20.
 double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
@@ -126,10 +128,10 @@ LidarScan MakeScan(double start) {
   return scan;
 }
 
-Trajectory MakeOdometry(double end) {
+Trajectory MakeOdometry(double end, PoseFn odometry_pose = OdometryPose) {
   Trajectory odometry;
   for (double t = 0.0; t <= end + 1e-9; t += 0.01) {
-    EXPECT_TRUE(odometry.Add({t, OdometryPose(t)}).ok());
+    EXPECT_TRUE(odometry.Add({t, odometry_pose(t)}).ok());
   }
   return odometry;
 }
@@ -141,8 +143,10 @@ struct WalkErrors {
   int scans = 0;
 };
 
-WalkErrors Walk(PoseCorrector* corrector, double end) {
-  const Trajectory odometry = MakeOdometry(end + 0.2);
+// Also records the corrected position error of every scan (at its mid time) in `per_scan`.
+WalkErrors Walk(PoseCorrector* corrector, double end, PoseFn odometry_pose = OdometryPose,
+                std::vector<double>* per_scan = nullptr) {
+  const Trajectory odometry = MakeOdometry(end + 0.2, odometry_pose);
   WalkErrors errors;
   for (double start = 0.0; start + kScanPeriod <= end; start += kScanPeriod) {
     const LidarScan scan = MakeScan(start);
@@ -154,13 +158,14 @@ WalkErrors Walk(PoseCorrector* corrector, double end) {
     const absl::StatusOr<geometry::Pose> corrected = corrector->Corrected(odometry, t);
     EXPECT_TRUE(corrected.ok());
     const geometry::Pose truth = TruthPose(t);
-    errors.max_corrected_m =
-        std::max(errors.max_corrected_m, (corrected->translation() - truth.translation()).norm());
+    const double error_m = (corrected->translation() - truth.translation()).norm();
+    if (per_scan != nullptr) per_scan->push_back(error_m);
+    errors.max_corrected_m = std::max(errors.max_corrected_m, error_m);
     errors.max_corrected_rad =
         std::max(errors.max_corrected_rad,
                  Eigen::AngleAxisd(corrected->linear().transpose() * truth.linear()).angle());
     errors.max_odometry_m = std::max(errors.max_odometry_m,
-                                     (OdometryPose(t).translation() - truth.translation()).norm());
+                                     (odometry_pose(t).translation() - truth.translation()).norm());
   }
   return errors;
 }
@@ -207,15 +212,17 @@ TEST(PoseCorrectorTest, KeepsDriftingOdometryOnTheMap) {
 }
 
 TEST(PoseCorrectorTest, OdometryPriorLimitsTheStepPerScan) {
-  // A prior of the pipeline's strength (2 mm / 0.1 mrad per scan, about twice this walk's yaw
-  // drift of 0.03 deg/m) still follows the drift.
+  // A prior of the pipeline's strength (6 mm / 0.1 mrad per scan; the rotation about twice this
+  // walk's yaw drift of 0.03 deg/m) still follows the drift, and so does 2 mm.
   PoseCorrectorOptions options = TestOptions();
-  options.prior_translation_m = 0.002;
   options.prior_rotation_rad = 0.0001;
-  PoseCorrector with_prior(options);
-  const WalkErrors errors = Walk(&with_prior, WalkDuration());
-  EXPECT_LT(errors.max_corrected_m, 0.05);
-  EXPECT_GT(with_prior.stats().max_correction_m, 0.15);
+  for (double prior_translation_m : {0.006, 0.002}) {
+    options.prior_translation_m = prior_translation_m;
+    PoseCorrector with_prior(options);
+    const WalkErrors errors = Walk(&with_prior, WalkDuration());
+    EXPECT_LT(errors.max_corrected_m, 0.05) << prior_translation_m;
+    EXPECT_GT(with_prior.stats().max_correction_m, 0.15) << prior_translation_m;
+  }
   // A prior far tighter than the drift holds the correction near the odometry.
   options.prior_translation_m = 1e-5;
   options.prior_rotation_rad = 1e-6;
@@ -224,6 +231,53 @@ TEST(PoseCorrectorTest, OdometryPriorLimitsTheStepPerScan) {
   EXPECT_LT(held.stats().max_step_m, 0.001);
   EXPECT_LT(held.stats().max_correction_m, 0.05);
   EXPECT_GT(held_errors.max_corrected_m, 0.2);
+}
+
+// The drifting odometry with a sideways slip of kSlipM at the start of the return pass
+// (ramped over 0.2 s), as the offset that shows when a walk comes round a row end.
+constexpr double kSlipM = 0.12;
+double SlipTime() { return (kRowLength + kPi * kLane) / kSpeed + 0.5; }
+geometry::Pose SlippingOdometryPose(double t) {
+  const double ramp = std::clamp((t - SlipTime()) / 0.2, 0.0, 1.0);
+  geometry::Pose slip = geometry::Pose::Identity();
+  slip.translation() = Eigen::Vector3d(0.6, 0.8, 0.0) * (kSlipM * ramp);
+  return slip * OdometryPose(t);
+}
+
+TEST(PoseCorrectorTest, PipelinePriorCatchesUpWithASlipWithinSeconds) {
+  // The localizer's prior (6 mm / 0.1 mrad per scan) against the 2 mm it replaced, with 500
+  // registration points (in an orchard most of the 2000 lie on leaves, which constrain
+  // nothing): after the slip, 6 mm takes the map's offset up within a few scans; 2 mm lags for
+  // over ten seconds, while the scans it adds to the map draw a second copy of the row.
+  auto catch_up = [](double prior_translation_m) {
+    PoseCorrectorOptions options;
+    options.max_registration_points = 500;
+    options.prior_translation_m = prior_translation_m;
+    options.prior_rotation_rad = 0.0001;
+    PoseCorrector corrector(options);
+    std::vector<double> errors;
+    Walk(&corrector, WalkDuration(), SlippingOdometryPose, &errors);
+    const size_t slip_scan = static_cast<size_t>(SlipTime() / kScanPeriod);
+    // Scans after the slip until the error stays below 2 cm to the end of the walk.
+    size_t settled = errors.size();
+    for (size_t i = errors.size(); i-- > slip_scan;) {
+      if (errors[i] > 0.02) break;
+      settled = i;
+    }
+    double worst_after_3s = 0.0;
+    for (size_t i = slip_scan + 30; i < errors.size(); ++i) {
+      worst_after_3s = std::max(worst_after_3s, errors[i]);
+    }
+    std::printf("prior %.3f m: settled %zu scans after the slip, worst from 3 s on %.4f m\n",
+                prior_translation_m, settled - slip_scan, worst_after_3s);
+    return std::pair<size_t, double>(settled - slip_scan, worst_after_3s);
+  };
+  const auto [fast_scans, fast_worst] = catch_up(0.006);
+  EXPECT_LE(fast_scans, 10u);
+  EXPECT_LT(fast_worst, 0.025);
+  const auto [slow_scans, slow_worst] = catch_up(0.002);
+  EXPECT_GT(slow_scans, 50u);
+  EXPECT_GT(slow_worst, 0.05);
 }
 
 TEST(PoseCorrectorTest, DisabledIsOdometry) {
