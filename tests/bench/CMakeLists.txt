@@ -35,10 +35,10 @@ endif()
 
 # LiDAR pose correction on a session bag: ms per scan, corrections, pass-to-pass trunk
 # agreement raw vs corrected (see the file).
-if(TARGET orchard_fusion AND TARGET orchard_bag AND TARGET orchard_trees)
+if(TARGET orchard_fusion AND TARGET orchard_bag AND TARGET orchard_trees AND TARGET orchard_localize)
   add_executable(pose_correction_bench pose_correction_bench.cc truth_trees.cc)
   target_include_directories(pose_correction_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(pose_correction_bench PRIVATE
-    orchard_fusion orchard_bag orchard_trees orchard_eval_input)
+    orchard_fusion orchard_bag orchard_trees orchard_eval_input orchard_localize)
   orchard_warnings(pose_correction_bench)
 endif()

@@ -10,7 +10,8 @@
 // world_from_odom: the drift starts at zero there, as the correction does).
 //
 //   pose_correction_bench --bag B [--bag B2] [--truth ground_truth.json --session K]
-//                         [--opt name=value ...] [--disable] [--print-every S]
+//                         [--opt name=value ...] [--disable] [--print-every S]  # --opt over
+//                         # the localizer's pose_correction defaults
 //                         [--per-trunk]   # each corrected pass-to-pass pair
 
 #include <Eigen/Dense>
@@ -28,6 +29,7 @@
 #include "fusion/pose_corrector.h"
 #include "fusion/trajectory.h"
 #include "fusion/voxel_map.h"
+#include "localize/localize_options.h"
 #include "server/bag/frame_source.h"
 #include "tests/bench/truth_trees.h"
 #include "trees/trunk_detection.h"
@@ -230,7 +232,8 @@ int main(int argc, char** argv) {
   int session = 0;
   double print_every_s = 2.0;
   bool per_trunk = false;
-  PoseCorrectorOptions options;
+  // The localizer's settings (its odometry prior), so that the bench shows what a job does.
+  PoseCorrectorOptions options = orchard::localize::LocalizeOptions().pose_correction;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
