@@ -46,6 +46,8 @@ double YawOfRotation(const geometry::Pose& pose) {
   return std::atan2(x.y(), x.x());
 }
 
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
 double RotationAngle(const geometry::Pose& pose) {
   return Eigen::AngleAxisd(pose.linear()).angle();
 }
@@ -73,8 +75,15 @@ absl::Status PoseCorrectorOptions::Validate() const {
                                 {"deskew_step_s", deskew_step_s}}) {
     if (absl::Status s = positive(name, v); !s.ok()) return s;
   }
-  if (!(prior_translation_m >= 0.0) || !(prior_rotation_rad >= 0.0)) {
-    return absl::InvalidArgumentError("prior_translation_m and prior_rotation_rad must be >= 0");
+  if (!(prior_translation_m >= 0.0) || !(prior_rotation_rad >= 0.0) ||
+      !(turn_prior_rotation_rad >= 0.0)) {
+    return absl::InvalidArgumentError(
+        "prior_translation_m, prior_rotation_rad and turn_prior_rotation_rad must be >= 0");
+  }
+  if (!(turn_window_s > 0.0) || !(turn_min_yaw_rad > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("turn_window_s and turn_min_yaw_rad must be positive, got ", turn_window_s,
+                     ", ", turn_min_yaw_rad));
   }
   if (!(min_range_m >= 0.0) || min_range_m >= max_range_m) {
     return absl::InvalidArgumentError(
@@ -298,9 +307,15 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
     const float inv_kernel2 =
         static_cast<float>(1.0 / (options_.kernel_sigma * options_.kernel_sigma));
     Vector6d prior_information = Vector6d::Zero();
-    if (options_.prior_rotation_rad > 0.0) {
-      prior_information.head<3>().setConstant(
-          1.0 / (options_.prior_rotation_rad * options_.prior_rotation_rad));
+    double rotation_sigma = options_.prior_rotation_rad;
+    if (options_.turn_prior_rotation_rad > 0.0) {
+      const double turned = std::abs(
+          WrapAngle(YawOfRotation(odometry.AtClamped(result.stamp_s)) -
+                    YawOfRotation(odometry.AtClamped(result.stamp_s - options_.turn_window_s))));
+      if (turned > options_.turn_min_yaw_rad) rotation_sigma = options_.turn_prior_rotation_rad;
+    }
+    if (rotation_sigma > 0.0) {
+      prior_information.head<3>().setConstant(1.0 / (rotation_sigma * rotation_sigma));
     }
     if (options_.prior_translation_m > 0.0) {
       prior_information.tail<3>().setConstant(

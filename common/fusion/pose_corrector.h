@@ -75,6 +75,12 @@ struct PoseCorrectorOptions {
   // row; a return pass that disagrees with the map still pulls the correction over a few scans.
   double prior_translation_m = 0.0;
   double prior_rotation_rad = 0.0;
+  // (experiment) While the odometry's heading differs by more than turn_min_yaw_rad from
+  // turn_window_s before (a row end and the seconds after it), the rotation prior is this
+  // instead (0: off).
+  double turn_prior_rotation_rad = 0.0;
+  double turn_window_s = 8.0;
+  double turn_min_yaw_rad = 0.5;
   // Deskew: one pose per step of point time.
   double deskew_step_s = 0.001;
 

@@ -79,6 +79,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pose_correction.max_iterations", &o.pose_correction.max_iterations},
       {"pose_correction.prior_translation_m", &o.pose_correction.prior_translation_m},
       {"pose_correction.prior_rotation_rad", &o.pose_correction.prior_rotation_rad},
+      {"pose_correction.turn_prior_rotation_rad", &o.pose_correction.turn_prior_rotation_rad},
       {"fusion.window_s", &o.fusion.window_s},
       {"fusion.min_depth_m", &o.fusion.min_depth_m},
       {"fusion.max_depth_m", &o.fusion.max_depth_m},

@@ -159,6 +159,7 @@ bool SetOption(PoseCorrectorOptions* o, const std::string& name, double v) {
       {"deskew_step_s", &o->deskew_step_s},
       {"prior_translation_m", &o->prior_translation_m},
       {"prior_rotation_rad", &o->prior_rotation_rad},
+      {"turn_prior_rotation_rad", &o->turn_prior_rotation_rad},
   };
   std::map<std::string, int*> ints = {{"max_registration_points", &o->max_registration_points},
                                       {"min_voxel_points", &o->min_voxel_points},

@@ -281,6 +281,37 @@ TEST(PoseCorrectorTest, PipelinePriorCatchesUpWithASlipWithinSeconds) {
   EXPECT_GT(slow_worst, 0.05);
 }
 
+TEST(PoseCorrectorTest, TurnPriorLoosensTheRotationOnlyAroundTurns) {
+  // A rotation prior that holds the heading (1 urad per scan) except where the odometry has
+  // turned by more than turn_min_yaw_rad within turn_window_s: the heading drift (0.03 deg/m)
+  // is left on the first straight and taken out at the row end.
+  PoseCorrectorOptions options = TestOptions();
+  options.prior_translation_m = 0.006;
+  options.prior_rotation_rad = 1e-6;
+  options.turn_prior_rotation_rad = 0.001;
+  PoseCorrector corrector(options);
+  Walk(&corrector, WalkDuration());
+  const double turn_start_s = kRowLength / kSpeed;
+  const double turn_end_s = (kRowLength + kPi * kLane) / kSpeed;
+  double max_yaw_straight = 0.0;
+  double max_yaw_after = 0.0;
+  for (const PoseSample& s : corrector.corrections().samples()) {
+    const double yaw =
+        std::abs(std::atan2(s.map_from_body.linear()(1, 0), s.map_from_body.linear()(0, 0)));
+    if (s.stamp_s < turn_start_s - 0.5) max_yaw_straight = std::max(max_yaw_straight, yaw);
+    if (s.stamp_s > turn_end_s) max_yaw_after = std::max(max_yaw_after, yaw);
+  }
+  std::printf("correction yaw: first straight max %.5f rad, after the turn max %.5f rad\n",
+              max_yaw_straight, max_yaw_after);
+  EXPECT_LT(max_yaw_straight, 5e-4);
+  EXPECT_GT(max_yaw_after, 5e-3);
+  // Without the turn prior the heading stays held.
+  options.turn_prior_rotation_rad = 0.0;
+  PoseCorrector held(options);
+  Walk(&held, WalkDuration());
+  EXPECT_LT(held.stats().max_correction_yaw_rad, 2e-3);
+}
+
 TEST(PoseCorrectorTest, DisabledIsOdometry) {
   PoseCorrectorOptions options;
   options.enabled = false;
@@ -350,6 +381,12 @@ TEST(PoseCorrectorOptionsTest, Validate) {
   EXPECT_FALSE(options.Validate().ok());
   options = {};
   options.prior_translation_m = -0.001;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.turn_prior_rotation_rad = -0.001;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.turn_window_s = 0.0;
   EXPECT_FALSE(options.Validate().ok());
   options = {};
   options.max_iterations = 0;
