@@ -46,8 +46,6 @@ double YawOfRotation(const geometry::Pose& pose) {
   return std::atan2(x.y(), x.x());
 }
 
-double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
 double RotationAngle(const geometry::Pose& pose) {
   return Eigen::AngleAxisd(pose.linear()).angle();
 }
@@ -309,9 +307,9 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
     Vector6d prior_information = Vector6d::Zero();
     double rotation_sigma = options_.prior_rotation_rad;
     if (options_.turn_prior_rotation_rad > 0.0) {
-      const double turned = std::abs(
-          WrapAngle(YawOfRotation(odometry.AtClamped(result.stamp_s)) -
-                    YawOfRotation(odometry.AtClamped(result.stamp_s - options_.turn_window_s))));
+      const double turned = std::abs(geometry::WrapAngle(
+          geometry::YawOf(odometry.AtClamped(result.stamp_s)) -
+          geometry::YawOf(odometry.AtClamped(result.stamp_s - options_.turn_window_s))));
       if (turned > options_.turn_min_yaw_rad) rotation_sigma = options_.turn_prior_rotation_rad;
     }
     if (rotation_sigma > 0.0) {

@@ -30,6 +30,8 @@ double YawOf(const Pose& pose) {
   return std::atan2(x_axis.y(), x_axis.x());
 }
 
+double WrapAngle(double angle_rad) { return std::atan2(std::sin(angle_rad), std::cos(angle_rad)); }
+
 Pose GravityAligned(const Pose& pose) {
   return MakePoseXyzRpy(pose.translation(), 0.0, 0.0, YawOf(pose));
 }

@@ -12,6 +12,8 @@ Pose MakePoseXyzRpy(const Eigen::Vector3d& translation, double roll, double pitc
 Pose PoseFromMatrix(const Eigen::Matrix4d& matrix);
 // Yaw (rotation about z) of the pose's x axis projected on the ground plane.
 double YawOf(const Pose& pose);
+// The angle in (-pi, pi].
+double WrapAngle(double angle_rad);
 // Keeps only translation and yaw: a gravity-aligned version of the pose.
 Pose GravityAligned(const Pose& pose);
 // Rotation vector (axis * angle) and translation of `b` relative to `a`.

@@ -32,5 +32,13 @@ TEST(PoseTest, GravityAlignedKeepsYawOnly) {
   EXPECT_NEAR(g.linear().col(2).z(), 1.0, 1e-12);
 }
 
+TEST(PoseTest, WrapAngleStaysInHalfOpenPiRange) {
+  EXPECT_NEAR(WrapAngle(0.3), 0.3, 1e-12);
+  EXPECT_NEAR(WrapAngle(2 * M_PI + 0.3), 0.3, 1e-12);
+  EXPECT_NEAR(WrapAngle(-2 * M_PI - 0.3), -0.3, 1e-12);
+  EXPECT_NEAR(WrapAngle(M_PI + 0.1), -M_PI + 0.1, 1e-12);
+  EXPECT_NEAR(std::abs(WrapAngle(3 * M_PI)), M_PI, 1e-9);
+}
+
 }  // namespace
 }  // namespace orchard::geometry

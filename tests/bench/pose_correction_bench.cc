@@ -29,6 +29,7 @@
 #include "fusion/pose_corrector.h"
 #include "fusion/trajectory.h"
 #include "fusion/voxel_map.h"
+#include "geometry/pose.h"
 #include "localize/localize_options.h"
 #include "server/bag/frame_source.h"
 #include "tests/bench/truth_trees.h"
@@ -49,7 +50,7 @@ double Yaw(const Pose& pose) {
   return std::atan2(x.y(), x.x());
 }
 
-double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+using orchard::geometry::WrapAngle;
 
 class CorrectionSink : public orchard::bag::SensorSink {
  public:
