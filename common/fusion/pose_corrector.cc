@@ -41,11 +41,6 @@ geometry::Pose ExpSe3(const Vector6d& xi) {
   return out;
 }
 
-double YawOfRotation(const geometry::Pose& pose) {
-  const Eigen::Vector3d x = pose.linear().col(0);
-  return std::atan2(x.y(), x.x());
-}
-
 double RotationAngle(const geometry::Pose& pose) {
   return Eigen::AngleAxisd(pose.linear()).angle();
 }
@@ -418,7 +413,7 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
   latest_corrected_s_ = result.stamp_s;
   stats_.max_correction_m = std::max(stats_.max_correction_m, correction.translation().norm());
   stats_.max_correction_yaw_rad =
-      std::max(stats_.max_correction_yaw_rad, std::abs(YawOfRotation(correction)));
+      std::max(stats_.max_correction_yaw_rad, std::abs(geometry::YawOf(correction)));
   if (stats_.scans % options_.prune_every_scans == 0) {
     Prune((correction * odometry.AtClamped(result.stamp_s)).translation());
   }
