@@ -5,6 +5,7 @@ add_library(orchard_fusion
   projection.cc
   scan_crop.cc
   trajectory.cc
+  trunk_landmarks.cc
   voxel_map.cc)
 target_include_directories(orchard_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(orchard_fusion SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -78,6 +78,12 @@ absl::Status PoseCorrectorOptions::Validate() const {
         absl::StrCat("turn_window_s and turn_min_yaw_rad must be positive, got ", turn_window_s,
                      ", ", turn_min_yaw_rad));
   }
+  if (model < 0 || model > 2) {
+    return absl::InvalidArgumentError(absl::StrCat("model must be 0, 1 or 2, got ", model));
+  }
+  if (absl::Status s = trunks.Validate(); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("trunks.", s.message()));
+  }
   if (!(min_range_m >= 0.0) || min_range_m >= max_range_m) {
     return absl::InvalidArgumentError(
         absl::StrCat("min_range_m must be in [0, max_range_m), got ", min_range_m));
@@ -98,7 +104,9 @@ absl::Status PoseCorrectorOptions::Validate() const {
 }
 
 PoseCorrector::PoseCorrector(PoseCorrectorOptions options)
-    : options_(options), inv_map_voxel_(static_cast<float>(1.0 / options.map_voxel_m)) {}
+    : options_(options),
+      inv_map_voxel_(static_cast<float>(1.0 / options.map_voxel_m)),
+      landmarks_(options.trunks) {}
 
 uint64_t PoseCorrector::MapKey(const Eigen::Vector3f& p) const { return KeyOf(p, inv_map_voxel_); }
 
@@ -144,9 +152,11 @@ void PoseCorrector::UpdateCache(Voxel* v) const {
     // artefact of the beam spacing) or a wire: only the direction across it nearest to up.
     const Eigen::Vector3d e = axes.col(2);
     if (std::abs(e.z()) > 0.7) {
-      constrain(axes.col(0));
-      constrain(axes.col(1));
-      v->shape = Shape::kVerticalLine;
+      if (options_.model != 2) {
+        constrain(axes.col(0));
+        constrain(axes.col(1));
+      }
+      v->shape = options_.model == 2 ? Shape::kNone : Shape::kVerticalLine;
     } else {
       const Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - e.z() * e;
       if (up.norm() > 1e-6) constrain(up.normalized());
@@ -239,6 +249,10 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
     Eigen::Vector3f sum;
     int count;
   };
+  const bool use_trunks = options_.trunks.enabled;
+  const float trunk_r2 =
+      static_cast<float>(options_.trunks.max_range_m * options_.trunks.max_range_m);
+  std::vector<Eigen::Vector3f> near;
   std::vector<Accumulator> cells;
   absl::flat_hash_map<uint64_t, uint32_t> cell_index;
   cell_index.reserve(scan.points.size() / 2);
@@ -250,6 +264,7 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
     const float t = timed ? scan.time_offset_s[i] : 0.0f;
     const int k = std::clamp(static_cast<int>((t - t_min) * inv_step), 0, steps - 1);
     const Eigen::Vector3f q = table[k].leftCols<3>() * p + table[k].col(3);
+    if (use_trunks && r2 <= trunk_r2) near.push_back(q);
     const auto [it, inserted] =
         cell_index.try_emplace(KeyOf(q, inv_scan_voxel), static_cast<uint32_t>(cells.size()));
     if (inserted) {
@@ -261,6 +276,26 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
   }
   std::vector<Eigen::Vector3f> points(cells.size());
   for (size_t i = 0; i < cells.size(); ++i) points[i] = cells[i].sum / cells[i].count;
+
+  // Stems in the scan, and those matching a landmark of earlier scans.
+  std::vector<TrunkObservation> stems;
+  std::vector<int> stem_match;
+  if (use_trunks) {
+    stems = ExtractTrunks(near, table[steps / 2].col(3).cast<double>(), options_.trunks);
+    std::vector<Eigen::Vector2d> centers;
+    for (const TrunkObservation& o : stems) centers.push_back(o.center.head<2>());
+    stem_match = landmarks_.Associate(centers, /*include_young=*/false);
+    result.trunks = static_cast<int>(stems.size());
+    stats_.trunk_observations += result.trunks;
+  }
+  std::vector<Eigen::Matrix2d> stem_information(stems.size(), Eigen::Matrix2d::Zero());
+  for (size_t k = 0; k < stems.size(); ++k) {
+    if (stem_match[k] < 0) continue;
+    const double floor2 = options_.trunks.min_sigma_m * options_.trunks.min_sigma_m;
+    stem_information[k] = (stems[k].covariance + floor2 * Eigen::Matrix2d::Identity()).inverse();
+    ++result.trunk_matches;
+  }
+  stats_.trunk_matches += result.trunk_matches;
 
   // Register: a correction `delta` (map frame, on the left) of the deskewed scan.
   geometry::Pose delta = geometry::Pose::Identity();
@@ -294,6 +329,22 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
     };
     take(ground, ground_budget);
     take(above, above_budget);
+    if (!stems.empty()) {
+      // Stems take part by their centres (below), not by the half of their surface in view.
+      const float r2 = static_cast<float>(options_.trunks.exclusion_radius_m *
+                                          options_.trunks.exclusion_radius_m);
+      reg.erase(std::remove_if(
+                    reg.begin(), reg.end(),
+                    [&](const Eigen::Vector3f& p) {
+                      for (const TrunkObservation& o : stems) {
+                        if ((p.head<2>() - o.center.head<2>().cast<float>()).squaredNorm() < r2) {
+                          return true;
+                        }
+                      }
+                      return false;
+                    }),
+                reg.end());
+    }
     result.points = static_cast<int>(reg.size());
     const float max_corr2 =
         static_cast<float>(options_.max_correspondence_m * options_.max_correspondence_m);
@@ -356,6 +407,21 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
       }
       h_total += h.cast<double>();
       g_total += g.cast<double>();
+      // Stem centres onto their landmarks (horizontal), with the same kernel.
+      for (size_t k = 0; k < stems.size(); ++k) {
+        if (stem_match[k] < 0) continue;
+        const Eigen::Vector3d q = delta * stems[k].center;
+        const Eigen::Vector2d r = q.head<2>() - landmarks_.landmarks()[stem_match[k]].center;
+        const Eigen::Matrix2d& info = stem_information[k];
+        const double m2 = r.dot(info * r);
+        const double denom = 1.0 + m2 * inv_kernel2;
+        const double w = 1.0 / (denom * denom);
+        Eigen::Matrix<double, 2, 6> j;
+        j << 0.0, q.z(), -q.y(), 1.0, 0.0, 0.0,  //
+            -q.z(), 0.0, q.x(), 0.0, 1.0, 0.0;
+        h_total.noalias() += w * j.transpose() * info * j;
+        g_total.noalias() += w * j.transpose() * (info * r);
+      }
       result.correspondences = matched;
       result.iterations = iteration + 1;
       if (matched < options_.min_correspondences) break;
@@ -405,6 +471,16 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
   for (Eigen::Vector3f& p : points) p = rotation * p + translation;
   AddToMap(points);
   last_scan_ = std::move(points);
+  if (use_trunks && !stems.empty()) {
+    std::vector<Eigen::Vector3d> centers;
+    std::vector<Eigen::Vector2d> centers_xy;
+    for (const TrunkObservation& o : stems) {
+      centers.push_back(delta * o.center);
+      centers_xy.push_back(centers.back().head<2>());
+    }
+    landmarks_.Update(centers, landmarks_.Associate(centers_xy, /*include_young=*/true));
+    stats_.trunk_landmarks = landmarks_.landmarks().size();
+  }
 
   geometry::Pose correction = delta * previous;
   correction.linear() = Eigen::Quaterniond(correction.linear()).normalized().toRotationMatrix();
@@ -415,7 +491,9 @@ absl::StatusOr<PoseCorrector::ScanResult> PoseCorrector::AddScan(
   stats_.max_correction_yaw_rad =
       std::max(stats_.max_correction_yaw_rad, std::abs(geometry::YawOf(correction)));
   if (stats_.scans % options_.prune_every_scans == 0) {
-    Prune((correction * odometry.AtClamped(result.stamp_s)).translation());
+    const Eigen::Vector3d here = (correction * odometry.AtClamped(result.stamp_s)).translation();
+    Prune(here);
+    landmarks_.Prune(here, options_.map_keep_radius_m);
   }
   stats_.map_voxels = map_.size();
   result.ms =

@@ -17,6 +17,7 @@
 #include "absl/status/statusor.h"
 #include "fusion/sensor_data.h"
 #include "fusion/trajectory.h"
+#include "fusion/trunk_landmarks.h"
 #include "geometry/pose.h"
 
 namespace orchard::fusion {
@@ -49,7 +50,9 @@ struct PoseCorrectorOptions {
   // (constrains its normal), else a blob (leaves; no constraint). A direction's residual is
   // scaled by the spread along it, at least min_std_m.
   double shape_ratio = 0.3;
-  int model = 0;  // 1: planes only (an experiment; 0 is the model above)
+  // 1: planes only; 2: no vertical lines (experiments, and the test where the trunk
+  // landmarks alone hold the pose; 0 is the model above).
+  int model = 0;
   double min_std_m = 0.01;
   // Correspondences: a point whose map voxel mean is farther than this is an outlier.
   double max_correspondence_m = 0.5;
@@ -83,6 +86,14 @@ struct PoseCorrectorOptions {
   double turn_min_yaw_rad = 0.5;
   // Deskew: one pose per step of point time.
   double deskew_step_s = 0.001;
+  // (ours) Stem centres as landmarks (trunk_landmarks.h): each matched centre of the scan is
+  // pulled onto its landmark in the registration, which ties the passes on the two sides of a
+  // row together across it. Off by default in the struct; the localizer turns it on.
+  TrunkLandmarkOptions trunks = [] {
+    TrunkLandmarkOptions t;
+    t.enabled = false;
+    return t;
+  }();
 
   absl::Status Validate() const;
 };
@@ -101,6 +112,9 @@ class PoseCorrector {
     double max_step_m = 0.0;              // largest registration step (from its initial guess)
     double total_ms = 0.0;                // wall time in AddScan
     size_t map_voxels = 0;
+    int64_t trunk_observations = 0;  // stems found in the scans
+    int64_t trunk_matches = 0;       // of them, matched to a landmark in the registration
+    size_t trunk_landmarks = 0;
   };
 
   // One registration (one scan), for diagnostics.
@@ -113,6 +127,8 @@ class PoseCorrector {
     bool converged = false;
     bool rejected = false;
     double step_m = 0.0;  // translation of the registration step
+    int trunks = 0;       // stems found in the scan
+    int trunk_matches = 0;
     double ms = 0.0;
   };
 
@@ -183,6 +199,7 @@ class PoseCorrector {
   double latest_corrected_s_ = 0.0;
   Stats stats_;
   std::vector<Eigen::Vector3f> last_scan_;
+  TrunkLandmarks landmarks_;
 };
 
 }  // namespace orchard::fusion

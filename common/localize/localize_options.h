@@ -101,10 +101,20 @@ struct LocalizeOptions {
   // (batch MAE 43.4 -> 7.3 %); 05-24 -6.8 -> -8.3 %. Short rows move by noise (row 101
   // +1.3 -> +1.2 % over the sessions, row 404 +1.6 -> +1.0 %, season 11 at 10 trees May -10.0 ->
   // -11.2 %, June -6.7 -> -9.6 %, later sessions 0.5-1.1 points better).
+  // Trunk and post centres as landmarks (fusion/trunk_landmarks.h) came a round later: the
+  // surface map could not tell how far across the row the return pass was, since it shows the
+  // other half of each trunk, and the full-size tuning season 11 07-19 drew the rows' starts
+  // 9-21 cm off across the row. With the centres: the pose error against the simulated walk
+  // (pose_correction_bench --sim) rms 17.4 -> 9.3 cm, the return pass's offset from the first
+  // at the row start 20 -> 8 cm, the fruits' median residual there (eval_breakdown.py) at most
+  // 3.4 cm, and per-tree batch MAE 30.2 / 15.3 / 4.5 -> 3.4 / 12.1 / 2.8 % (07-04 / 07-19 /
+  // 08-13), position median 2.0-2.8 -> 0.8-1.3 cm; row 404 +1.0 -> +1.6 %, batch MAE 2.9 ->
+  // 2.4 %.
   fusion::PoseCorrectorOptions pose_correction = [] {
     fusion::PoseCorrectorOptions p;
     p.prior_translation_m = 0.006;
     p.prior_rotation_rad = 0.0001;
+    p.trunks.enabled = true;
     return p;
   }();
   fusion::FusionOptions fusion;
@@ -167,12 +177,17 @@ struct LocalizeOptions {
   // from 5 to 10 cm a round later: the pieces of a 1.5 cm fruit seen from the two sides scatter
   // that far (tuning season 11: misses + duplicates + false positives 304 -> 260 over the five
   // sessions, 05-24 -12.4 -> -10.0 %, 07-04 +0.4 -> +2.9 %; 7 cm: 05-24 -11.8 %; 15 cm: -7.8 %
-  // with 3 more false positives).
+  // with 3 more false positives). The session gate (12 px) went with the trunk landmarks: it
+  // had kept the merge from joining the displaced duplicates of a bent map, and with the map
+  // straight it only cost the sessions of larger fruit their short tracks (tuning, with the
+  // landmarks: season 11 full size 07-19 -11.7 -> -3.0 %, 08-13 +0.2 -> +2.5 %; one-session
+  // season 11 08-13 -7.6 -> -1.3 %; row 404 +1.6 -> +2.7 %; sum of absolute session errors
+  // 23.5 -> 11.9 points). `--param fragment_merge.max_session_mask_px=12` restores the gate.
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;
     f.max_distance_m = 0.10;
     f.max_mask_px = 10.0;
-    f.max_session_mask_px = 12.0;
+    f.max_session_mask_px = 0.0;
     return f;
   }();
   sizing::SizingOptions sizing;

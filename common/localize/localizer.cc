@@ -127,6 +127,11 @@ class SessionLocalizer::Impl {
       summary_.pose_correction = absl::StrFormat(
           "%d scans registered (%d converged, %d rejected), largest correction %.3f m", st.scans,
           st.registrations_converged, st.registrations_rejected, st.max_correction_m);
+      if (options_.pose_correction.trunks.enabled) {
+        absl::StrAppendFormat(&summary_.pose_correction,
+                              "; %d stems found, %d matched to %d trunk landmarks",
+                              st.trunk_observations, st.trunk_matches, st.trunk_landmarks);
+      }
     }
     if (!rig_) {
       return absl::FailedPreconditionError(

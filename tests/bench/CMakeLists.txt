@@ -39,6 +39,6 @@ if(TARGET orchard_fusion AND TARGET orchard_bag AND TARGET orchard_trees AND TAR
   add_executable(pose_correction_bench pose_correction_bench.cc truth_trees.cc)
   target_include_directories(pose_correction_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(pose_correction_bench PRIVATE
-    orchard_fusion orchard_bag orchard_trees orchard_eval_input orchard_localize)
+    orchard_fusion orchard_bag orchard_trees orchard_eval_input orchard_localize orchard_sim)
   orchard_warnings(pose_correction_bench)
 endif()

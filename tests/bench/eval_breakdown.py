@@ -12,6 +12,7 @@ the fruits (held-out 07-19: 203 missed here, 201 there; tuning 07-19: 290 and 27
   - misses and hits of the observable fruits by frames_detectable, frames_visible, diameter
     and best_visible_fraction, and by 5 m bins along the rows (x);
   - unmatched estimates by their distance to the nearest true fruit (10-30 cm: displaced);
+  - misses per row and side (each side is one pass of the walk);
   - per row, side and 5 m bin: estimates, displaced ones, and the median residual (estimate
     minus nearest true fruit) in cm: a bent or doubled map shows as a residual that runs
     along the row.
@@ -139,6 +140,13 @@ def main():
     for t in truth['trees']:
         rows[t['row']].append(t['position'][1])
     row_y = {r: sum(v) / len(v) for r, v in rows.items()}
+    def side_of(t):
+        row = min(row_y, key=lambda r: abs(row_y[r] - t[1]))
+        return row, '+' if t[1] > row_y[row] else '-'
+    by_side = collections.Counter(side_of(fruits[i]['position']) for i in observable)
+    missed_side = collections.Counter(side_of(fruits[i]['position']) for i in missed)
+    print("  missed by row and side (of the true fruit): " +
+          ", ".join(f"{r} {s}: {missed_side[(r, s)]}/{by_side[(r, s)]}" for r, s in sorted(by_side)))
     bins = collections.defaultdict(list)
     for p in estimates:
         d, i = nearest(truth_cells, truths, p)

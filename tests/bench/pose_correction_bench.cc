@@ -13,6 +13,12 @@
 //                         [--opt name=value ...] [--disable] [--print-every S]  # --opt over
 //                         # the localizer's pose_correction defaults
 //                         [--per-trunk]   # each corrected pass-to-pass pair
+//                         [--sim SCENARIO --sim-seed N [--sim-set k=v ...]]
+//
+// With --sim (the scenario, seed and --set knobs the bag was simulated with) it rebuilds the
+// walk and scores the poses against it: the error of the raw and of the corrected pose of the
+// body at every scan (in the world frame: x along the rows, y across them), summarised and in
+// time bins of --print-every.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -33,6 +39,9 @@
 #include "localize/localize_options.h"
 #include "server/bag/frame_source.h"
 #include "tests/bench/truth_trees.h"
+#include "tests/sim/knobs.h"
+#include "tests/sim/scenario.h"
+#include "tests/sim/trajectory.h"
 #include "trees/trunk_detection.h"
 
 namespace {
@@ -85,6 +94,7 @@ class CorrectionSink : public orchard::bag::SensorSink {
   // 0: raw pass 1, 1: raw pass 2, 2: corrected pass 1, 3: corrected pass 2.
   const orchard::fusion::VoxelMap& map(int k) const { return maps_[k]; }
   double turn_time_s() const { return turn_time_s_; }
+  const orchard::fusion::Trajectory& odometry() const { return odometry_; }
 
  private:
   absl::Status Advance(bool flush) {
@@ -161,7 +171,15 @@ bool SetOption(PoseCorrectorOptions* o, const std::string& name, double v) {
       {"prior_translation_m", &o->prior_translation_m},
       {"prior_rotation_rad", &o->prior_rotation_rad},
       {"turn_prior_rotation_rad", &o->turn_prior_rotation_rad},
+      {"trunks.max_range_m", &o->trunks.max_range_m},
+      {"trunks.min_sigma_m", &o->trunks.min_sigma_m},
+      {"trunks.association_gate_m", &o->trunks.association_gate_m},
+      {"trunks.max_rms_m", &o->trunks.max_rms_m},
   };
+  if (name == "trunks.enabled") {
+    o->trunks.enabled = v != 0.0;
+    return true;
+  }
   std::map<std::string, int*> ints = {{"max_registration_points", &o->max_registration_points},
                                       {"min_voxel_points", &o->min_voxel_points},
                                       {"max_iterations", &o->max_iterations},
@@ -226,6 +244,102 @@ void PrintAgreement(const char* what, const Agreement& a, size_t na, size_t nb) 
               what, a.matched, na, nb, a.mean, a.max, a.mean_offset.x(), a.mean_offset.y());
 }
 
+struct SimWalk {
+  std::string scenario;
+  uint64_t seed = 1;
+  std::vector<std::string> sets;
+};
+
+// Error of the raw and the corrected body pose against the simulated walk, per scan.
+int ScoreAgainstWalk(const SimWalk& walk, int session, double print_every_s,
+                     const std::vector<PoseCorrector::ScanResult>& results,
+                     const orchard::fusion::Trajectory& odometry) {
+  absl::StatusOr<orchard::sim::SimKnobs> knobs = orchard::sim::ScenarioKnobs(walk.scenario);
+  if (!knobs.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(knobs.status().message()).c_str());
+    return 2;
+  }
+  for (const std::string& set : walk.sets) {
+    if (absl::Status s = orchard::sim::SetKnob(*knobs, set); !s.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(s.message()).c_str());
+      return 2;
+    }
+  }
+  const std::vector<std::string> dates =
+      orchard::sim::SessionDates(static_cast<int>(knobs->sessions));
+  if (session < 0 || session >= static_cast<int>(dates.size())) {
+    std::fprintf(stderr, "--session %d: the scenario has %zu sessions\n", session, dates.size());
+    return 2;
+  }
+  // As the simulator: the bag's clock starts at 14:00 UTC of the date plus 10 min per session,
+  // and the odometry frame is the gravity-aligned body frame at the start.
+  const orchard::sim::Trajectory trajectory(*knobs, session, walk.seed);
+  const double t0 =
+      static_cast<double>(orchard::sim::EpochSeconds(dates[session])) + 14 * 3600 + 600 * session;
+  const Pose world_from_odom = orchard::geometry::GravityAligned(trajectory.WorldFromBody(0.0));
+  struct Error {
+    double t, x, y, raw_x, raw_y, raw_h, cor_x, cor_y, cor_h, raw_yaw, cor_yaw;
+  };
+  std::vector<Error> errors;
+  for (const PoseCorrector::ScanResult& r : results) {
+    const double t = r.stamp_s - t0;
+    if (t < 0.0 || t > trajectory.duration_s()) continue;
+    const Pose truth = trajectory.WorldFromBody(t);
+    const Pose raw = world_from_odom * odometry.AtClamped(r.stamp_s);
+    const Pose corrected = world_from_odom * r.map_from_odom * odometry.AtClamped(r.stamp_s);
+    const Eigen::Vector3d er = raw.translation() - truth.translation();
+    const Eigen::Vector3d ec = corrected.translation() - truth.translation();
+    errors.push_back(
+        {t, truth.translation().x(), truth.translation().y(), er.x(), er.y(), er.head<2>().norm(),
+         ec.x(), ec.y(), ec.head<2>().norm(),
+         WrapAngle(orchard::geometry::YawOf(raw) - orchard::geometry::YawOf(truth)),
+         WrapAngle(orchard::geometry::YawOf(corrected) - orchard::geometry::YawOf(truth))});
+  }
+  if (errors.empty()) {
+    std::fprintf(stderr, "no scan falls in the simulated walk (wrong --sim or --session?)\n");
+    return 1;
+  }
+  auto summary = [&](const char* what, double Error::*h, double Error::*x, double Error::*y) {
+    std::vector<double> v;
+    double sq = 0.0, sq_x = 0.0, sq_y = 0.0;
+    for (const Error& e : errors) {
+      v.push_back(e.*h);
+      sq += e.*h * e.*h;
+      sq_x += e.*x * e.*x;
+      sq_y += e.*y * e.*y;
+    }
+    std::sort(v.begin(), v.end());
+    const double n = static_cast<double>(v.size());
+    std::printf(
+        "  %-10s horizontal error: rms %.4f m  median %.4f  p95 %.4f  max %.4f   rms along "
+        "rows (x) %.4f, across (y) %.4f\n",
+        what, std::sqrt(sq / n), v[v.size() / 2], v[v.size() * 95 / 100], v.back(),
+        std::sqrt(sq_x / n), std::sqrt(sq_y / n));
+  };
+  std::printf("pose error against the simulated walk (%zu scans, world frame):\n", errors.size());
+  summary("raw", &Error::raw_h, &Error::raw_x, &Error::raw_y);
+  summary("corrected", &Error::cor_h, &Error::cor_x, &Error::cor_y);
+  double max_raw_yaw = 0.0, max_yaw = 0.0;
+  for (const Error& e : errors) {
+    max_raw_yaw = std::max(max_raw_yaw, std::abs(e.raw_yaw));
+    max_yaw = std::max(max_yaw, std::abs(e.cor_yaw));
+  }
+  std::printf("  yaw error: raw max %.3f deg, corrected max %.3f deg\n", max_raw_yaw * 180 / kPi,
+              max_yaw * 180 / kPi);
+  std::printf(
+      "  t s     walk x, y m        raw error x, y m     corrected x, y m   yaw deg raw, "
+      "corrected\n");
+  double next = -1e9;
+  for (const Error& e : errors) {
+    if (e.t < next && &e != &errors.back()) continue;
+    next = e.t + print_every_s;
+    std::printf("  %6.1f  (%+7.2f %+6.2f)  (%+.3f %+.3f)  (%+.3f %+.3f)  %+.3f %+.3f\n", e.t, e.x,
+                e.y, e.raw_x, e.raw_y, e.cor_x, e.cor_y, e.raw_yaw * 180 / kPi,
+                e.cor_yaw * 180 / kPi);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -234,6 +348,7 @@ int main(int argc, char** argv) {
   int session = 0;
   double print_every_s = 2.0;
   bool per_trunk = false;
+  SimWalk walk;
   // The localizer's settings (its odometry prior), so that the bench shows what a job does.
   PoseCorrectorOptions options = orchard::localize::LocalizeOptions().pose_correction;
   for (int i = 1; i < argc; ++i) {
@@ -247,6 +362,12 @@ int main(int argc, char** argv) {
       session = std::atoi(argv[++i]);
     } else if (a == "--print-every" && has_value) {
       print_every_s = std::atof(argv[++i]);
+    } else if (a == "--sim" && has_value) {
+      walk.scenario = argv[++i];
+    } else if (a == "--sim-seed" && has_value) {
+      walk.seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--sim-set" && has_value) {
+      walk.sets.emplace_back(argv[++i]);
     } else if (a == "--per-trunk") {
       per_trunk = true;
     } else if (a == "--disable") {
@@ -262,7 +383,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s --bag B [--bag B2] [--truth ground_truth.json --session K] "
-                   "[--opt name=value] [--disable] [--print-every S] [--per-trunk]\n",
+                   "[--opt name=value] [--disable] [--print-every S] [--per-trunk] "
+                   "[--sim SCENARIO --sim-seed N [--sim-set k=v]]\n",
                    argv[0]);
       return 2;
     }
@@ -311,6 +433,12 @@ int main(int argc, char** argv) {
       static_cast<long long>(cs.registrations), static_cast<long long>(cs.registrations_converged),
       static_cast<long long>(cs.registrations_rejected), cs.mean_fitness, cs.mean_iterations,
       cs.max_step_m, cs.max_correction_m, cs.max_correction_yaw_rad * 180 / kPi, cs.map_voxels);
+  if (options.trunks.enabled) {
+    std::printf("stems: %lld found (%.1f per scan), %lld matched to a landmark, %zu landmarks\n",
+                static_cast<long long>(cs.trunk_observations),
+                static_cast<double>(cs.trunk_observations) / std::max<int64_t>(1, cs.scans),
+                static_cast<long long>(cs.trunk_matches), cs.trunk_landmarks);
+  }
 
   std::printf("corrections map_from_odom (t from the first scan):\n");
   double next_print = -1e9;
@@ -333,6 +461,12 @@ int main(int argc, char** argv) {
   PrintAgreement("raw odometry", Compare(raw1, raw2), raw1.size(), raw2.size());
   PrintAgreement("corrected", Compare(cor1, cor2, per_trunk), cor1.size(), cor2.size());
 
+  if (!walk.scenario.empty()) {
+    if (const int rc = ScoreAgainstWalk(walk, session, print_every_s, results, sink.odometry());
+        rc != 0) {
+      return rc;
+    }
+  }
   if (truth_path.empty()) return 0;
   absl::StatusOr<std::vector<orchard::metrics::TruthTree>> truth_trees =
       orchard::bench::TruthTreesInOdom(truth_path, session);

@@ -2,6 +2,7 @@ add_executable(fusion_test
   fuse_frame_test.cc
   point_window_test.cc
   pose_corrector_test.cc
+  trunk_landmarks_test.cc
   projection_test.cc
   trajectory_test.cc
   voxel_map_test.cc)

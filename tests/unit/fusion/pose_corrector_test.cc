@@ -60,9 +60,12 @@ geometry::Pose OdometryPose(double t) { return Drift(t) * TruthPose(t); }
 
 using PoseFn = geometry::Pose (*)(double);
 
-// The scene: ground z = 0, a row of trunks (y = 0, every metre), posts, two walls along the
-// row at y = +-8 with bumps, and a wall across at x = 20.
-double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+// kWalls: ground z = 0, a row of trunks (y = 0, every metre), posts, two walls along the row
+// at y = +-8 with bumps, and a wall across at x = 20. kRowOnly: the ground and the trunks, so
+// that the two passes see opposite halves of the same trunks and nothing else in common.
+enum class Scene { kWalls, kRowOnly };
+
+double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Scene scene) {
   double best = std::numeric_limits<double>::infinity();
   if (d.z() < -1e-9) best = std::min(best, -o.z() / d.z());
   auto plane = [&](int axis, double value, double lo, double hi) {
@@ -76,9 +79,11 @@ double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
     (void)lo;
     best = t;
   };
-  plane(1, 8.0, 0, 3.0);
-  plane(1, -8.0, 0, 2.0);
-  plane(0, 20.0, 0, 2.5);
+  if (scene == Scene::kWalls) {
+    plane(1, 8.0, 0, 3.0);
+    plane(1, -8.0, 0, 2.0);
+    plane(0, 20.0, 0, 2.5);
+  }
   auto cylinder = [&](double cx, double cy, double r, double height) {
     const double ox = o.x() - cx;
     const double oy = o.y() - cy;
@@ -94,7 +99,9 @@ double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
     if (z < 0 || z > height) return;
     best = t;
   };
-  for (int i = 0; i <= 12; ++i) cylinder(i, 0.0, 0.08, 2.5);
+  // kRowOnly: trunks of 5 cm radius, as the simulator's: both halves fit in one map voxel.
+  for (int i = 0; i <= 12; ++i) cylinder(i, 0.0, scene == Scene::kWalls ? 0.08 : 0.05, 2.5);
+  if (scene == Scene::kRowOnly) return best;
   for (int i = 0; i <= 12; i += 4) cylinder(i + 0.5, 0.0, 0.05, 3.0);
   // Bumps on the long walls (something to fix x along them).
   for (int i = -4; i <= 18; i += 3) {
@@ -106,7 +113,7 @@ double CastRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
 
 // A 32 x 360 scan starting at `start`, columns sweeping over the scan period, as seen from the
 // true poses.
-LidarScan MakeScan(double start) {
+LidarScan MakeScan(double start, Scene scene = Scene::kWalls) {
   LidarScan scan;
   scan.stamp_s = start;
   constexpr int kColumns = 360;
@@ -120,7 +127,7 @@ LidarScan MakeScan(double start) {
       const Eigen::Vector3d dir_body(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                                      std::sin(el));
       const Eigen::Vector3d dir = pose.linear() * dir_body;
-      const double range = CastRay(pose.translation(), dir);
+      const double range = CastRay(pose.translation(), dir, scene);
       if (!(range < 30.0)) continue;
       scan.points.push_back((dir_body * range).cast<float>());
       scan.time_offset_s.push_back(static_cast<float>(t));
@@ -146,11 +153,11 @@ struct WalkErrors {
 
 // Also records the corrected position error of every scan (at its mid time) in `per_scan`.
 WalkErrors Walk(PoseCorrector* corrector, double end, PoseFn odometry_pose = OdometryPose,
-                std::vector<double>* per_scan = nullptr) {
+                std::vector<double>* per_scan = nullptr, Scene scene = Scene::kWalls) {
   const Trajectory odometry = MakeOdometry(end + 0.2, odometry_pose);
   WalkErrors errors;
   for (double start = 0.0; start + kScanPeriod <= end; start += kScanPeriod) {
-    const LidarScan scan = MakeScan(start);
+    const LidarScan scan = MakeScan(start, scene);
     absl::StatusOr<PoseCorrector::ScanResult> result =
         corrector->AddScan(scan, odometry, geometry::Pose::Identity());
     EXPECT_TRUE(result.ok()) << result.status();
@@ -161,6 +168,7 @@ WalkErrors Walk(PoseCorrector* corrector, double end, PoseFn odometry_pose = Odo
     const geometry::Pose truth = TruthPose(t);
     const double error_m = (corrected->translation() - truth.translation()).norm();
     if (per_scan != nullptr) per_scan->push_back(error_m);
+
     errors.max_corrected_m = std::max(errors.max_corrected_m, error_m);
     errors.max_corrected_rad =
         std::max(errors.max_corrected_rad,
@@ -281,6 +289,43 @@ TEST(PoseCorrectorTest, PipelinePriorCatchesUpWithASlipWithinSeconds) {
   EXPECT_GT(slow_worst, 0.05);
 }
 
+TEST(PoseCorrectorTest, TrunkCentresAloneHoldTheWalkOnTheMap) {
+  // Only trunks and the ground. With the landmarks on, the scan points near a stem leave the
+  // surface registration, and model 2 drops the map's vertical lines as well: only the trunk
+  // centres fix the pose across and along the row, through the slip at the start of the
+  // return pass, which sees the other half of each trunk. With the centres' weight taken away
+  // (a 10 m sigma) nothing does. The synthetic LiDAR is sparse: a taller slice, fewer points.
+  auto worst_after_slip = [](double sigma_m) {
+    PoseCorrectorOptions options = TestOptions();
+    options.model = 2;
+    options.trunks.enabled = true;
+    options.trunks.min_sigma_m = sigma_m;
+    options.trunks.slice_min_m = 0.1;
+    options.trunks.slice_max_m = 0.9;
+    options.trunks.min_points = 8;
+    PoseCorrector corrector(options);
+    std::vector<double> errors;
+    Walk(&corrector, WalkDuration(), SlippingOdometryPose, &errors, Scene::kRowOnly);
+    const size_t from = static_cast<size_t>(SlipTime() / kScanPeriod) + 30;
+    double worst = 0.0;
+    for (size_t i = from; i < errors.size(); ++i) worst = std::max(worst, errors[i]);
+    const PoseCorrector::Stats& stats = corrector.stats();
+    std::printf(
+        "sigma %.2f m: worst error from 3 s after the slip %.4f m; stems %lld, matched "
+        "%lld, landmarks %zu\n",
+        sigma_m, worst, static_cast<long long>(stats.trunk_observations),
+        static_cast<long long>(stats.trunk_matches), stats.trunk_landmarks);
+    EXPECT_GT(stats.trunk_observations, 5 * stats.scans);
+    EXPECT_GT(stats.trunk_matches, stats.trunk_observations * 9 / 10);
+    return std::pair<double, size_t>(worst, stats.trunk_landmarks);
+  };
+  const auto [held, landmarks] = worst_after_slip(0.01);
+  EXPECT_LT(held, 0.03);
+  EXPECT_EQ(landmarks, 13u);  // one per trunk
+  const auto [loose, unused] = worst_after_slip(10.0);
+  EXPECT_GT(loose, 0.08);
+}
+
 TEST(PoseCorrectorTest, TurnPriorLoosensTheRotationOnlyAroundTurns) {
   // A rotation prior that holds the heading (1 urad per scan) except where the odometry has
   // turned by more than turn_min_yaw_rad within turn_window_s: the heading drift (0.03 deg/m)
@@ -388,6 +433,14 @@ TEST(PoseCorrectorOptionsTest, Validate) {
   options = {};
   options.turn_window_s = 0.0;
   EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.model = 3;
+  EXPECT_FALSE(options.Validate().ok());
+  options = {};
+  options.trunks.max_radius_m = 0.0;
+  const absl::Status trunks = options.Validate();
+  EXPECT_FALSE(trunks.ok());
+  EXPECT_NE(trunks.message().find("trunks.max_radius_m"), std::string::npos) << trunks;
   options = {};
   options.max_iterations = 0;
   PoseCorrector corrector(options);

@@ -202,6 +202,8 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["count.reference_rate_hz"], 5.0);
   EXPECT_EQ(back["pipeline.min_visible_fraction"], 0.3);
   EXPECT_EQ(back["pose_correction.prior_translation_m"], 0.006);
+  EXPECT_EQ(back["pose_correction.trunks.enabled"], true);     // ours
+  EXPECT_EQ(back["fragment_merge.max_session_mask_px"], 0.0);  // every session
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
   EXPECT_EQ(back["reid.max_distance_m"], 0.20);
 }
