@@ -181,8 +181,8 @@ struct LocalizeOptions {
   // had kept the merge from joining the displaced duplicates of a bent map, and with the map
   // straight it only cost the sessions of larger fruit their short tracks (tuning, with the
   // landmarks: season 11 full size 07-19 -11.7 -> -3.0 %, 08-13 +0.2 -> +2.5 %; one-session
-  // season 11 08-13 -7.6 -> -1.3 %; row 404 +1.6 -> +2.7 %; sum of absolute session errors
-  // 23.5 -> 11.9 points). `--param fragment_merge.max_session_mask_px=12` restores the gate.
+  // season 11 08-13 -8.5 -> -1.3 %; row 404 +1.6 -> +2.7 %; sum of absolute session errors
+  // 24.4 -> 11.9 points). `--param fragment_merge.max_session_mask_px=12` restores the gate.
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;
     f.max_distance_m = 0.10;
