@@ -92,8 +92,14 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   tracking::CountRuleOptions count_options = options.count;
   count_options.min_total_frames = 0;
   auto fragments = [&]() -> absl::Status {
+    summary.median_mask_px = tracking::MedianMaskDiameterPx(tracks);
+    summary.small_fruit_rules = options.small_fruit.max_session_mask_px > 0.0 &&
+                                summary.median_mask_px > 0.0 &&
+                                summary.median_mask_px <= options.small_fruit.max_session_mask_px;
     if (!tracking::FragmentMergeActive(tracks, options.fragment_merge)) return absl::OkStatus();
-    count_options.min_total_frames = options.count.min_total_frames;
+    count_options.min_total_frames = summary.small_fruit_rules
+                                         ? options.small_fruit.min_total_frames
+                                         : options.count.min_total_frames;
     const double rate = FrameRateHz(input.views);
     std::vector<bool> is_short;
     std::vector<std::optional<Eigen::Vector3d>> centers;
@@ -254,7 +260,11 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
       kept.push_back(std::move(track));
     }
     if (options.pipeline.min_visible_fraction > 0.0) {
-      ApplyVisibilityRule(options.pipeline, input.camera.fx, summary, sizes, positions, kept);
+      PipelineOptions pipeline = options.pipeline;
+      if (summary.small_fruit_rules) {
+        pipeline.min_visible_frames = options.small_fruit.min_visible_frames;
+      }
+      ApplyVisibilityRule(pipeline, input.camera.fx, summary, sizes, positions, kept);
     }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("refine", 0.6));

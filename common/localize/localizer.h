@@ -68,6 +68,8 @@ struct LocalizeSummary {
   int64_t tracks_merged_by_fragment = 0;
   int64_t tracks_dropped_by_count_rule = 0;
   int64_t tracks_dropped_by_visibility = 0;  // never seen well (pipeline visibility rule)
+  double median_mask_px = 0.0;               // median equivalent diameter of the masks
+  bool small_fruit_rules = false;            // LocalizeOptions::small_fruit applied
   int64_t fruits = 0;
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;

@@ -157,6 +157,13 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
   // counted as tracks, not as skipped frames.
   EXPECT_TRUE(result["localization"]["frames_skipped"].empty()) << result["localization"].dump();
   EXPECT_TRUE(result["localization"].contains("tracks_dropped_by_visibility"));
+  // The session's median mask and whether the small-fruit rules applied, and the stems the pose
+  // correction matched.
+  EXPECT_GT(result["localization"]["median_mask_px"].get<double>(), 0.0);
+  EXPECT_TRUE(result["localization"]["small_fruit_rules"].is_boolean());
+  EXPECT_NE(result["localization"]["pose_correction"].get<std::string>().find("trunk landmarks"),
+            std::string::npos)
+      << result["localization"].dump();
   const json& georeference = result["georeference"];
   ASSERT_TRUE(georeference.contains("rms_m")) << georeference.dump();
   EXPECT_LT(georeference["rms_m"].get<double>(), 1.0);
