@@ -93,9 +93,11 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   count_options.min_total_frames = 0;
   auto fragments = [&]() -> absl::Status {
     summary.median_mask_px = tracking::MedianMaskDiameterPx(tracks);
-    summary.small_fruit_rules = options.small_fruit.max_session_mask_px > 0.0 &&
-                                summary.median_mask_px > 0.0 &&
-                                summary.median_mask_px <= options.small_fruit.max_session_mask_px;
+    summary.median_apparent_diameter_m = tracking::MedianApparentDiameterM(tracks, input.camera.fx);
+    summary.small_fruit_rules =
+        options.small_fruit.max_session_diameter_m > 0.0 &&
+        summary.median_apparent_diameter_m > 0.0 &&
+        summary.median_apparent_diameter_m <= options.small_fruit.max_session_diameter_m;
     if (!tracking::FragmentMergeActive(tracks, options.fragment_merge)) return absl::OkStatus();
     count_options.min_total_frames = summary.small_fruit_rules
                                          ? options.small_fruit.min_total_frames

@@ -61,10 +61,11 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
   ORCHARD_RETURN_IF_ERROR(georeference.Validate());
   ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));
-  if (!(small_fruit.max_session_mask_px >= 0.0) || small_fruit.min_total_frames < 0 ||
+  if (!(small_fruit.max_session_diameter_m >= 0.0) || small_fruit.min_total_frames < 0 ||
       small_fruit.min_visible_frames < 0) {
     return absl::InvalidArgumentError(
-        "small_fruit: max_session_mask_px, min_total_frames and min_visible_frames must be >= 0");
+        "small_fruit: max_session_diameter_m, min_total_frames and min_visible_frames must be >= "
+        "0");
   }
   return absl::OkStatus();
 }

@@ -190,17 +190,19 @@ struct LocalizeOptions {
     f.max_session_mask_px = 0.0;
     return f;
   }();
-  // (ours) In a session whose masks are small (median equivalent diameter at most
-  // max_session_mask_px), a fruit counts with fewer frames: more than min_total_frames in all
-  // after the fragment merge (count.min_total_frames otherwise) and min_visible_frames well-seen
-  // masks (pipeline.min_visible_frames otherwise). The detector misses 10 % of the masks, so a
-  // small fruit in view for 4-6 frames often leaves 3; larger fruit seen for 3 frames are more
-  // often a duplicate or a sliver. 0: off. Tuning season 11 (10 trees per row; median masks
-  // 6.9 / 9.8 px in May / June, 10.5-10.7 px later): 05-24 -10.2 -> -3.4 %, 06-12 -8.5 ->
-  // -1.8 %; the same rules in every session overcount later (07-04 / 07-19 / 08-13 +7.6 /
-  // +4.3 / +7.6 %, row 404 +8.9 %), hence the gate at 10 px.
+  // (ours) In a session of small fruit (the median apparent diameter of its masks, each mask's
+  // equivalent diameter at its depth, at most max_session_diameter_m), a fruit counts with fewer
+  // frames: more than min_total_frames in all after the fragment merge (count.min_total_frames
+  // otherwise) and min_visible_frames well-seen masks (pipeline.min_visible_frames otherwise).
+  // The detector misses 10 % of the masks, so a small fruit in view for 4-6 frames often leaves
+  // 3; larger fruit seen for 3 frames is more often a duplicate or a sliver. 0: off. The gate is
+  // in metres, not pixels: the tiny scenario's low-resolution camera draws 7 cm fruit at 8.5 px.
+  // Tuning season 11 (10 trees per row; medians 1.8 / 2.5 cm in May / June, 4.2-5.7 cm later):
+  // 05-24 -10.2 -> -3.4 %, 06-12 -8.5 -> -1.8 %; the same rules in every session overcount
+  // later (07-04 / 07-19 / 08-13 +7.6 / +4.3 / +7.6 %, row 404 +8.9 %). The gate is the
+  // geometric mean of 2.5 and 4.2 cm. See BENCHMARK.md ("Small-fruit sessions").
   struct SmallFruitOptions {
-    double max_session_mask_px = 10.0;
+    double max_session_diameter_m = 0.032;
     int min_total_frames = 2;
     int min_visible_frames = 3;
   } small_fruit;

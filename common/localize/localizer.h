@@ -69,6 +69,7 @@ struct LocalizeSummary {
   int64_t tracks_dropped_by_count_rule = 0;
   int64_t tracks_dropped_by_visibility = 0;  // never seen well (pipeline visibility rule)
   double median_mask_px = 0.0;               // median equivalent diameter of the masks
+  double median_apparent_diameter_m = 0.0;   // the same at the masks' depths, metres
   bool small_fruit_rules = false;            // LocalizeOptions::small_fruit applied
   int64_t fruits = 0;
   int64_t fruits_sized = 0;

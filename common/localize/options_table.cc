@@ -156,7 +156,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.min_visible_fraction", &o.pipeline.min_visible_fraction},
       {"pipeline.min_visible_frames", &o.pipeline.min_visible_frames},
       {"pipeline.visible_diameter_floor", &o.pipeline.visible_diameter_floor},
-      {"small_fruit.max_session_mask_px", &o.small_fruit.max_session_mask_px},
+      {"small_fruit.max_session_diameter_m", &o.small_fruit.max_session_diameter_m},
       {"small_fruit.min_total_frames", &o.small_fruit.min_total_frames},
       {"small_fruit.min_visible_frames", &o.small_fruit.min_visible_frames},
   };

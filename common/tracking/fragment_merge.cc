@@ -56,6 +56,19 @@ double MedianMaskDiameterPx(absl::Span<const Track> tracks) {
   return d[d.size() / 2];
 }
 
+double MedianApparentDiameterM(absl::Span<const Track> tracks, double fx) {
+  std::vector<double> d;
+  if (!(fx > 0.0)) return 0.0;
+  for (const Track& t : tracks) {
+    for (const fusion::Observation& o : t.observations) {
+      if (o.depth_m > 0.0) d.push_back(EquivalentDiameterPx(o) * o.depth_m / fx);
+    }
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
 bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOptions& options) {
   if (!(options.max_distance_m > 0.0)) return false;
   return options.max_session_mask_px <= 0.0 ||

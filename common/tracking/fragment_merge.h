@@ -50,6 +50,9 @@ double MeanMaskDiameterPx(const Track& track);
 // track fails the count rule (callers apply max_mask_px, see IsFragment).
 // Median equivalent diameter of all masks of the tracks, pixels (0 when none).
 double MedianMaskDiameterPx(absl::Span<const Track> tracks);
+// Median apparent diameter of the fruit in metres: each mask's equivalent diameter at its depth
+// (observations without depth left out; 0 when none). Partly hidden fruit reads small.
+double MedianApparentDiameterM(absl::Span<const Track> tracks, double fx);
 // Whether the merge runs on these tracks: max_distance_m > 0 and the session gate passes.
 bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOptions& options);
 

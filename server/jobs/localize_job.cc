@@ -134,6 +134,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tracks_dropped_by_count_rule", s.tracks_dropped_by_count_rule},
           {"tracks_dropped_by_visibility", s.tracks_dropped_by_visibility},
           {"median_mask_px", s.median_mask_px},
+          {"median_apparent_diameter_m", s.median_apparent_diameter_m},
           {"small_fruit_rules", s.small_fruit_rules},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},

@@ -69,12 +69,12 @@ TEST(SessionLocalizerTest, CountsLocatesAndSizesEverySphere) {
 
 TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmallMasks) {
   // The visibility rule asks for more well-seen masks than any fruit has; the small-fruit rules
-  // ask for 3. They apply only where the session's median mask is at most the gate.
+  // ask for 3. They apply only where the session's median apparent diameter is at most the gate.
   const SyntheticScene scene = MakeScene();
-  auto run = [&](double gate_px) {
+  auto run = [&](double gate_m) {
     LocalizeOptions o = MaskOptions();
     o.pipeline.min_visible_frames = 1000;
-    o.small_fruit.max_session_mask_px = gate_px;
+    o.small_fruit.max_session_diameter_m = gate_m;
     o.small_fruit.min_visible_frames = 3;
     auto localizer = SessionLocalizer::Create(o);
     EXPECT_TRUE(localizer.ok()) << localizer.status();
@@ -83,14 +83,16 @@ TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmall
     EXPECT_TRUE(result.ok()) << result.status();
     return *std::move(result);
   };
-  const LocalizeResult large = run(1.0);  // the scene's masks are tens of pixels across
+  const LocalizeResult large = run(0.02);  // the scene's fruits are larger
   EXPECT_FALSE(large.summary.small_fruit_rules);
   EXPECT_GT(large.summary.median_mask_px, 10.0);
+  EXPECT_GT(large.summary.median_apparent_diameter_m, 0.02);
+  EXPECT_LT(large.summary.median_apparent_diameter_m, 0.2);
   EXPECT_TRUE(large.fruits.empty()) << large.summary.BriefReport();
   const LocalizeResult off = run(0.0);
   EXPECT_FALSE(off.summary.small_fruit_rules);
   EXPECT_TRUE(off.fruits.empty());
-  const LocalizeResult small = run(1000.0);
+  const LocalizeResult small = run(1.0);
   EXPECT_TRUE(small.summary.small_fruit_rules);
   EXPECT_EQ(small.fruits.size(), scene.fruits.size()) << small.summary.BriefReport();
   EXPECT_NE(small.summary.BriefReport().find("(small-fruit rules)"), std::string::npos);
@@ -233,7 +235,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["pose_correction.prior_translation_m"], 0.006);
   EXPECT_EQ(back["pose_correction.trunks.enabled"], true);     // ours
   EXPECT_EQ(back["fragment_merge.max_session_mask_px"], 0.0);  // every session
-  EXPECT_EQ(back["small_fruit.max_session_mask_px"], 10.0);
+  EXPECT_EQ(back["small_fruit.max_session_diameter_m"], 0.032);
   EXPECT_EQ(back["small_fruit.min_visible_frames"], 3);
   LocalizeOptions invalid;
   invalid.small_fruit.min_total_frames = -1;
