@@ -105,6 +105,25 @@ TEST(FragmentMergeTest, RunsOnlyInSessionsOfSmallMasks) {
   EXPECT_TRUE(FragmentMergeActive(tracks, options));
 }
 
+TEST(FragmentMergeTest, MedianApparentDiameterIsTheMaskAtItsDepth) {
+  std::vector<Track> tracks = {TrackOver(1, 0, 2), TrackOver(2, 5, 6)};
+  // Discs 20 px across at 1, 2 and 3 m, one of 40 px at 2 m, one without depth.
+  const double depths[] = {1.0, 2.0, 3.0, 2.0, 0.0};
+  const int areas[] = {314, 314, 314, 1257, 5000};
+  int k = 0;
+  for (Track& t : tracks) {
+    for (fusion::Observation& o : t.observations) {
+      o.depth_m = depths[k];
+      o.area_px = areas[k++];
+    }
+  }
+  const double fx = 500.0;
+  // Diameters 0.04, 0.08, 0.12, 0.16 m: the median of four is the upper middle one.
+  EXPECT_NEAR(MedianApparentDiameterM(tracks, fx), 0.12, 0.001);
+  EXPECT_EQ(MedianApparentDiameterM(tracks, 0.0), 0.0);
+  EXPECT_EQ(MedianApparentDiameterM({}, fx), 0.0);
+}
+
 TEST(FragmentMergeTest, RejectsBadInput) {
   Scene scene;
   scene.Add(TrackOver(1, 0, 1), Eigen::Vector3d(0.0, 0.0, 0.0), true);
