@@ -98,7 +98,9 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
         options.small_fruit.max_session_diameter_m > 0.0 &&
         summary.median_apparent_diameter_m > 0.0 &&
         summary.median_apparent_diameter_m <= options.small_fruit.max_session_diameter_m;
-    if (!tracking::FragmentMergeActive(tracks, options.fragment_merge)) return absl::OkStatus();
+    const tracking::FragmentMergeOptions merge_options = tracking::AtFrameRate(
+        options.fragment_merge, FrameRateHz(input.views), options.count.reference_rate_hz);
+    if (!tracking::FragmentMergeActive(tracks, merge_options)) return absl::OkStatus();
     count_options.min_total_frames = summary.small_fruit_rules
                                          ? options.small_fruit.min_total_frames
                                          : options.count.min_total_frames;

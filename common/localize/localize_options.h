@@ -183,11 +183,14 @@ struct LocalizeOptions {
   // landmarks: season 11 full size 07-19 -11.7 -> -3.0 %, 08-13 +0.2 -> +2.5 %; one-session
   // season 11 08-13 -8.5 -> -1.3 %; row 404 +1.6 -> +2.7 %; sum of absolute session errors
   // 24.4 -> 11.9 points). `--param fragment_merge.max_session_mask_px=12` restores the gate.
+  // At camera rates above 5 Hz the 12 px gate stays (fast_camera_max_session_mask_px): tuning
+  // row 403 at the rig's 10 Hz and 1224 x 1024 read +7.0 % without it, +0.4 % with it.
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;
     f.max_distance_m = 0.10;
     f.max_mask_px = 10.0;
     f.max_session_mask_px = 0.0;
+    f.fast_camera_max_session_mask_px = 12.0;
     return f;
   }();
   // (ours) In a session of small fruit (the median apparent diameter of its masks, each mask's

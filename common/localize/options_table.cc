@@ -107,6 +107,8 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"fragment_merge.max_distance_m", &o.fragment_merge.max_distance_m},
       {"fragment_merge.max_mask_px", &o.fragment_merge.max_mask_px},
       {"fragment_merge.max_session_mask_px", &o.fragment_merge.max_session_mask_px},
+      {"fragment_merge.fast_camera_max_session_mask_px",
+       &o.fragment_merge.fast_camera_max_session_mask_px},
       {"count.min_consecutive_frames", &o.count.min_consecutive_frames},
       {"count.min_total_frames", &o.count.min_total_frames},
       {"count.max_gap_frames", &o.count.max_gap_frames},

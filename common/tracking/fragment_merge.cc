@@ -37,11 +37,22 @@ absl::Status FragmentMergeOptions::Validate() const {
   if (!(max_distance_m >= 0.0 && max_distance_m <= 1.0)) {
     return absl::InvalidArgumentError("fragment merge max_distance_m must be in [0, 1] m");
   }
-  if (!(max_mask_px >= 0.0) || !(max_session_mask_px >= 0.0)) {
+  if (!(max_mask_px >= 0.0) || !(max_session_mask_px >= 0.0) ||
+      !(fast_camera_max_session_mask_px >= 0.0)) {
     return absl::InvalidArgumentError(
-        "fragment merge max_mask_px and max_session_mask_px must be >= 0");
+        "fragment merge max_mask_px, max_session_mask_px and fast_camera_max_session_mask_px "
+        "must be >= 0");
   }
   return absl::OkStatus();
+}
+
+FragmentMergeOptions AtFrameRate(FragmentMergeOptions options, double frame_rate_hz,
+                                 double reference_rate_hz) {
+  // 1 % of slack: a 5 Hz camera's measured rate scatters around 5.
+  if (reference_rate_hz > 0.0 && frame_rate_hz > 1.01 * reference_rate_hz) {
+    options.max_session_mask_px = options.fast_camera_max_session_mask_px;
+  }
+  return options;
 }
 
 double MedianMaskDiameterPx(absl::Span<const Track> tracks) {

@@ -31,9 +31,18 @@ struct FragmentMergeOptions {
   // all its masks at most this many pixels (0: every session). Larger fruit fragments less,
   // and its short tracks are partial views of fruit that is counted anyway.
   double max_session_mask_px = 0.0;
+  // The same gate for a camera faster than the count rule's reference rate (0: every session).
+  // A fruit in view for the same time leaves twice the frames at 10 Hz, and the short tracks the
+  // merge would join there are mostly fruit seen too little to count.
+  double fast_camera_max_session_mask_px = 0.0;
 
   absl::Status Validate() const;
 };
+
+// The session gate in effect at this camera rate: fast_camera_max_session_mask_px above
+// `reference_rate_hz` (the count rule's), max_session_mask_px otherwise.
+FragmentMergeOptions AtFrameRate(FragmentMergeOptions options, double frame_rate_hz,
+                                 double reference_rate_hz);
 
 struct FragmentMergeResult {
   // Indices into the input, each group ascending, groups in the order of their first member;

@@ -124,6 +124,18 @@ TEST(FragmentMergeTest, MedianApparentDiameterIsTheMaskAtItsDepth) {
   EXPECT_EQ(MedianApparentDiameterM({}, fx), 0.0);
 }
 
+TEST(FragmentMergeTest, FastCamerasKeepTheirOwnSessionGate) {
+  FragmentMergeOptions options;
+  options.max_session_mask_px = 0.0;
+  options.fast_camera_max_session_mask_px = 12.0;
+  EXPECT_EQ(AtFrameRate(options, 5.0, 5.0).max_session_mask_px, 0.0);
+  EXPECT_EQ(AtFrameRate(options, 5.03, 5.0).max_session_mask_px, 0.0);  // scatter of 5 Hz
+  EXPECT_EQ(AtFrameRate(options, 10.0, 5.0).max_session_mask_px, 12.0);
+  EXPECT_EQ(AtFrameRate(options, 10.0, 0.0).max_session_mask_px, 0.0);  // no reference rate
+  options.fast_camera_max_session_mask_px = -1.0;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(FragmentMergeTest, RejectsBadInput) {
   Scene scene;
   scene.Add(TrackOver(1, 0, 1), Eigen::Vector3d(0.0, 0.0, 0.0), true);
