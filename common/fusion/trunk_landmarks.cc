@@ -160,13 +160,14 @@ CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points, int iterations) 
   const double r2 = c.squaredNorm() - def[2];
   if (!(r2 > 0.0)) return fit;
   double r = std::sqrt(r2);
-  // Gauss-Newton on d_i = |q_i - c| - r.
-  Eigen::Matrix3d jtj = Eigen::Matrix3d::Identity();
-  double sum_sq = 0.0;
-  for (int it = 0; it <= iterations; ++it) {
+  // Gauss-Newton on d_i = |q_i - c| - r; the normal equations and the squared residuals at
+  // (c, r).
+  Eigen::Matrix3d jtj;
+  Eigen::Vector3d jtr;
+  auto linearize = [&]() {
     jtj.setZero();
-    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
-    sum_sq = 0.0;
+    jtr.setZero();
+    double sum_sq = 0.0;
     for (const Eigen::Vector2d& p : points) {
       const Eigen::Vector2d d = p - mean - c;
       const double len = d.norm();
@@ -177,16 +178,17 @@ CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points, int iterations) 
       jtr += j * res;
       sum_sq += res * res;
     }
-    if (it == iterations) break;
+    return sum_sq;
+  };
+  for (int it = 0; it < iterations; ++it) {
+    linearize();
     const Eigen::Vector3d step = -jtj.ldlt().solve(jtr);
     if (!step.allFinite()) return fit;
     c += step.head<2>();
     r += step[2];
-    if (step.norm() < 1e-9) {
-      // Refresh jtj and sum_sq at the solution.
-      iterations = it + 1;
-    }
+    if (step.norm() < 1e-9) break;
   }
+  const double sum_sq = linearize();
   if (!(r > 0.0) || !std::isfinite(r)) return fit;
   Eigen::FullPivLU<Eigen::Matrix3d> jlu(jtj);
   if (jlu.rank() < 3) return fit;
