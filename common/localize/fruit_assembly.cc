@@ -74,6 +74,14 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
                                                            LocalizeSummary& summary,
                                                            StageTimer& timer) {
   std::vector<tracking::Track> tracks = std::move(input.tracks);
+  // The session's fruit size, from all its masks (merging tracks does not change them).
+  summary.median_mask_px = tracking::MedianMaskDiameterPx(tracks);
+  summary.median_apparent_diameter_m = tracking::MedianApparentDiameterM(tracks, input.camera.fx);
+  summary.small_fruit_rules =
+      options.small_fruit.max_session_diameter_m > 0.0 &&
+      summary.median_apparent_diameter_m > 0.0 &&
+      summary.median_apparent_diameter_m <= options.small_fruit.max_session_diameter_m;
+  const double rate = FrameRateHz(input.views);
   auto reid = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("reidentify", 0.1));
     if (!options.reid.enabled) return absl::OkStatus();
@@ -92,19 +100,12 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   tracking::CountRuleOptions count_options = options.count;
   count_options.min_total_frames = 0;
   auto fragments = [&]() -> absl::Status {
-    summary.median_mask_px = tracking::MedianMaskDiameterPx(tracks);
-    summary.median_apparent_diameter_m = tracking::MedianApparentDiameterM(tracks, input.camera.fx);
-    summary.small_fruit_rules =
-        options.small_fruit.max_session_diameter_m > 0.0 &&
-        summary.median_apparent_diameter_m > 0.0 &&
-        summary.median_apparent_diameter_m <= options.small_fruit.max_session_diameter_m;
-    const tracking::FragmentMergeOptions merge_options = tracking::AtFrameRate(
-        options.fragment_merge, FrameRateHz(input.views), options.count.reference_rate_hz);
+    const tracking::FragmentMergeOptions merge_options =
+        tracking::AtFrameRate(options.fragment_merge, rate, options.count.reference_rate_hz);
     if (!tracking::FragmentMergeActive(tracks, merge_options)) return absl::OkStatus();
     count_options.min_total_frames = summary.small_fruit_rules
                                          ? options.small_fruit.min_total_frames
                                          : options.count.min_total_frames;
-    const double rate = FrameRateHz(input.views);
     std::vector<bool> is_short;
     std::vector<std::optional<Eigen::Vector3d>> centers;
     for (const tracking::Track& t : tracks) {
@@ -128,9 +129,8 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   };
   auto count = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("count", 0.3));
-    ORCHARD_ASSIGN_OR_RETURN(
-        tracking::CountSplit split,
-        tracking::ApplyCountRule(std::move(tracks), count_options, FrameRateHz(input.views)));
+    ORCHARD_ASSIGN_OR_RETURN(tracking::CountSplit split,
+                             tracking::ApplyCountRule(std::move(tracks), count_options, rate));
     summary.tracks_dropped_by_count_rule += static_cast<int64_t>(split.dropped.size());
     tracks = std::move(split.counted);
     return absl::OkStatus();

@@ -12,6 +12,12 @@
 namespace orchard::tracking {
 namespace {
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 // Pairs within `reach` with at least one fragment; tracks without a centre take no part.
 std::vector<MergeCandidate> CandidatePairs(absl::Span<const std::optional<Eigen::Vector3d>> centers,
                                            const std::vector<bool>& is_short, double reach) {
@@ -62,9 +68,7 @@ double MedianMaskDiameterPx(absl::Span<const Track> tracks) {
       d.push_back(EquivalentDiameterPx(o));
     }
   }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
+  return Median(std::move(d));
 }
 
 double MedianApparentDiameterM(absl::Span<const Track> tracks, double fx) {
@@ -75,9 +79,7 @@ double MedianApparentDiameterM(absl::Span<const Track> tracks, double fx) {
       if (o.depth_m > 0.0) d.push_back(EquivalentDiameterPx(o) * o.depth_m / fx);
     }
   }
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
+  return Median(std::move(d));
 }
 
 bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOptions& options) {
