@@ -44,16 +44,31 @@ class StageTimer {
   Clock::time_point start_;
 };
 
+// The median of the steps between consecutive processed frames with time between them, as
+// `step(previous, current, dt)`; 0 when there is none.
+template <typename Step>
+double MedianStep(const std::vector<fusion::CameraView>& views, Step step) {
+  std::vector<double> v;
+  for (size_t i = 1; i < views.size(); ++i) {
+    const double dt = views[i].stamp_s - views[i - 1].stamp_s;
+    if (dt > 0.0) v.push_back(step(views[i - 1], views[i], dt));
+  }
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 // Median frame rate of the processed frames; 0 when fewer than two.
 double FrameRateHz(const std::vector<fusion::CameraView>& views) {
-  std::vector<double> dt;
-  for (size_t i = 1; i < views.size(); ++i) {
-    const double d = views[i].stamp_s - views[i - 1].stamp_s;
-    if (d > 0.0) dt.push_back(d);
-  }
-  if (dt.empty()) return 0.0;
-  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
-  return 1.0 / dt[dt.size() / 2];
+  const double dt = MedianStep(views, [](const auto&, const auto&, double d) { return d; });
+  return dt > 0.0 ? 1.0 / dt : 0.0;
+}
+
+// Median speed of the camera between processed frames; 0 when fewer than two.
+double WalkSpeedMps(const std::vector<fusion::CameraView>& views) {
+  return MedianStep(views, [](const fusion::CameraView& a, const fusion::CameraView& b, double dt) {
+    return (b.map_from_camera.translation() - a.map_from_camera.translation()).norm() / dt;
+  });
 }
 
 FruitObservationSummary Summarize(const fusion::Observation& o) {
@@ -82,6 +97,9 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
       summary.median_apparent_diameter_m > 0.0 &&
       summary.median_apparent_diameter_m <= options.small_fruit.max_session_diameter_m;
   const double rate = FrameRateHz(input.views);
+  summary.walk_speed_mps = WalkSpeedMps(input.views);
+  // The count rule's rate: the camera's, and more for a slow walk (CountRuleOptions).
+  const double count_rate = tracking::CountRate(options.count, rate, summary.walk_speed_mps);
   auto reid = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("reidentify", 0.1));
     if (!options.reid.enabled) return absl::OkStatus();
@@ -109,8 +127,8 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     std::vector<bool> is_short;
     std::vector<std::optional<Eigen::Vector3d>> centers;
     for (const tracking::Track& t : tracks) {
-      is_short.push_back(tracking::IsFragment(t, tracking::PassesCountRule(t, options.count, rate),
-                                              options.fragment_merge));
+      is_short.push_back(tracking::IsFragment(
+          t, tracking::PassesCountRule(t, options.count, count_rate), options.fragment_merge));
       centers.push_back(tracking::MeanCentroid(t));
     }
     ORCHARD_ASSIGN_OR_RETURN(
@@ -129,8 +147,9 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   };
   auto count = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("count", 0.3));
-    ORCHARD_ASSIGN_OR_RETURN(tracking::CountSplit split,
-                             tracking::ApplyCountRule(std::move(tracks), count_options, rate));
+    ORCHARD_ASSIGN_OR_RETURN(
+        tracking::CountSplit split,
+        tracking::ApplyCountRule(std::move(tracks), count_options, count_rate));
     summary.tracks_dropped_by_count_rule += static_cast<int64_t>(split.dropped.size());
     tracks = std::move(split.counted);
     return absl::OkStatus();

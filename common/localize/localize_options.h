@@ -131,6 +131,14 @@ struct LocalizeOptions {
     tracking::CountRuleOptions c;
     c.min_consecutive_frames = 2;
     c.reference_rate_hz = 5.0;
+    // (ours) And at the season scenario's 1 m/s walk: a slower walk scales the rule as a faster
+    // camera does (CountRuleOptions::reference_speed_mps). The row scenario walks at 0.75 m/s,
+    // so its 5 Hz sessions' fruits are seen in a third more frames, the duplicates too: tuning
+    // row 404 06-12 / 07-04 / 07-19 / 08-13 +11.3 / +4.3 / +2.5 / +7.6 % -> +5.7 / +2.4 / +1.5 /
+    // +8.1 %; held-out row 202 +5.4 / +1.7 / 0.0 / +4.7 % -> -0.7 / +0.4 / -1.5 / +4.7 %; season
+    // 11 (0.98-1.00 m/s) unchanged. Both scalings at once asked too much of the 10 Hz camera at
+    // 0.75 m/s (tuning row 403 +0.4 -> -9.5 %), so the rule takes the larger.
+    c.reference_speed_mps = 1.0;
     // (ours) Where the fragment merge below runs: a track of runs of any length counts when seen
     // in more than 3 frames in all (METHOD.md's number, the simulator's observability rule).
     c.min_total_frames = 3;

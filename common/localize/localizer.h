@@ -71,6 +71,7 @@ struct LocalizeSummary {
   double median_mask_px = 0.0;               // median equivalent diameter of the masks
   double median_apparent_diameter_m = 0.0;   // the same at the masks' depths, metres
   bool small_fruit_rules = false;            // LocalizeOptions::small_fruit applied
+  double walk_speed_mps = 0.0;               // median camera speed between frames
   int64_t fruits = 0;
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;

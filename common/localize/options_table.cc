@@ -113,6 +113,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"count.min_total_frames", &o.count.min_total_frames},
       {"count.max_gap_frames", &o.count.max_gap_frames},
       {"count.reference_rate_hz", &o.count.reference_rate_hz},
+      {"count.reference_speed_mps", &o.count.reference_speed_mps},
       {"refinement.enabled", &o.refinement.enabled},
       {"refinement.position_bound_m", &o.refinement.position_bound_m},
       {"refinement.loss", &o.refinement.loss},

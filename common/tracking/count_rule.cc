@@ -1,5 +1,6 @@
 #include "tracking/count_rule.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -20,6 +21,9 @@ absl::Status CountRuleOptions::Validate() const {
   if (!(reference_rate_hz >= 0.0)) {
     return absl::InvalidArgumentError("count rule reference_rate_hz must be >= 0");
   }
+  if (!(reference_speed_mps >= 0.0)) {
+    return absl::InvalidArgumentError("count rule reference_speed_mps must be >= 0");
+  }
   return absl::OkStatus();
 }
 
@@ -36,6 +40,15 @@ int Scaled(int minimum, const CountRuleOptions& options, double frame_rate_hz) {
 }
 
 }  // namespace
+
+double CountRate(const CountRuleOptions& options, double frame_rate_hz, double speed_mps) {
+  if (options.reference_speed_mps <= 0.0 || options.reference_rate_hz <= 0.0 ||
+      !(speed_mps > 0.0) || speed_mps >= options.reference_speed_mps) {
+    return frame_rate_hz;
+  }
+  return std::max(frame_rate_hz,
+                  options.reference_rate_hz * options.reference_speed_mps / speed_mps);
+}
 
 int RequiredRun(const CountRuleOptions& options, double frame_rate_hz) {
   return Scaled(options.min_consecutive_frames, options, frame_rate_hz);

@@ -10,6 +10,12 @@
 //   passing track is seen in (min_consecutive_frames + 1) grow in proportion, so the rule asks
 //   for the same time in view (a 10 Hz camera gives twice the frames of a 5 Hz one to every
 //   track, false ones included): > 3 at 5 Hz is > 7 at 10 Hz.
+// - `reference_speed_mps` (ours, 0: off): the rule is also meant at this walking speed. A slower
+//   walk gives every track more frames as a faster camera does: a camera at the reference rate
+//   carried at `speed` sees a track as one at reference_rate x reference_speed / speed would at
+//   the reference speed. CountRate is the larger of that and the camera's own rate (not their
+//   product: the two together asked too much of a 10 Hz camera at 0.75 m/s, see
+//   LocalizeOptions::count).
 // - `min_total_frames` (ours, 0: off): a track also counts when seen in more than this many
 //   frames in all, in runs of any length (scaled with the rate as the run). A fruit seen in two
 //   frames from each side of a row, its fragments joined (tracking/fragment_merge.h), is seen in
@@ -28,10 +34,15 @@ struct CountRuleOptions {
   int min_consecutive_frames = 3;  // counted when the longest run is strictly longer
   int max_gap_frames = 0;
   double reference_rate_hz = 0.0;
+  double reference_speed_mps = 0.0;
   int min_total_frames = 0;
 
   absl::Status Validate() const;
 };
+
+// The frame rate to give the rule for a camera at `frame_rate_hz` carried at `speed_mps` (<= 0:
+// unknown: the camera's rate); needs reference_rate_hz and reference_speed_mps.
+double CountRate(const CountRuleOptions& options, double frame_rate_hz, double speed_mps);
 
 // The run a track must exceed at `frame_rate_hz` (<= 0: unknown, no scaling).
 int RequiredRun(const CountRuleOptions& options, double frame_rate_hz);

@@ -136,6 +136,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"median_mask_px", s.median_mask_px},
           {"median_apparent_diameter_m", s.median_apparent_diameter_m},
           {"small_fruit_rules", s.small_fruit_rules},
+          {"walk_speed_mps", s.walk_speed_mps},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},
           {"fruits", s.fruits},

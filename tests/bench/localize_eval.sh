@@ -5,7 +5,8 @@
 # Usage: tests/bench/localize_eval.sh BUILD_DIR SIM_DIR [--param key=value ...]
 # Prints per session: job wall time, bag duration, per-stage seconds, peak RSS of orchardd,
 # then the eval table. Set KEEP=DIR to keep the export and eval JSON in DIR, TREES=FILE to
-# import a tree layout (e.g. SIM_DIR/trees_latlon.csv) before the uploads.
+# import a tree layout (e.g. SIM_DIR/trees_latlon.csv) before the uploads, KEEP_DB=1 to keep
+# the SQLite database (fruits with their observations) in KEEP too.
 set -euo pipefail
 build="$(cd "$1" && pwd)"; shift
 sim="$(cd "$1" && pwd)"; shift
@@ -62,4 +63,5 @@ if [ -n "${KEEP:-}" ]; then
   cp "$work/export.json" "$KEEP/"
   "$bin/orchard" --json eval --truth "$sim/ground_truth.json" --export "$work/export.json" >"$KEEP/eval.json"
   cp "$work"/*.job.json "$KEEP/" 2>/dev/null || true
+  if [ -n "${KEEP_DB:-}" ]; then cp "$work/data"/orchard.db* "$KEEP/"; fi
 fi

@@ -11,6 +11,7 @@ namespace orchard::localize {
 namespace {
 
 using testing::MakeScene;
+using testing::SceneOptions;
 using testing::SyntheticScene;
 
 LocalizeOptions MaskOptions() {
@@ -65,6 +66,7 @@ TEST(SessionLocalizerTest, CountsLocatesAndSizesEverySphere) {
   }
   EXPECT_FALSE(stages.empty());
   EXPECT_GT(result->summary.stage_seconds.count("refine"), 0u);
+  EXPECT_NEAR(result->summary.walk_speed_mps, SceneOptions{}.speed_mps, 0.01);
 }
 
 TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmallMasks) {
@@ -236,6 +238,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["pose_correction.trunks.enabled"], true);     // ours
   EXPECT_EQ(back["fragment_merge.max_session_mask_px"], 0.0);  // every session
   EXPECT_EQ(back["small_fruit.max_session_diameter_m"], 0.032);
+  EXPECT_EQ(back["count.reference_speed_mps"], 1.0);
   EXPECT_EQ(back["small_fruit.min_visible_frames"], 3);
   LocalizeOptions invalid;
   invalid.small_fruit.min_total_frames = -1;

@@ -72,6 +72,28 @@ TEST(CountRuleTest, ScalesWithTheFrameRate) {
   EXPECT_FALSE(options.Validate().ok());
 }
 
+TEST(CountRuleTest, ASlowWalkRaisesTheRateTheRuleSees) {
+  CountRuleOptions options;
+  options.min_consecutive_frames = 2;
+  options.reference_rate_hz = 5.0;
+  EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 0.75), 5.0);  // off
+  options.reference_speed_mps = 1.0;
+  EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 0.0), 5.0);  // unknown speed
+  EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 1.2), 5.0);  // never below the camera's rate
+  EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 1.0), 5.0);
+  EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 0.5), 10.0);
+  // At 0.75 m/s a 5 Hz camera gives a track the frames of 6.7 Hz at 1 m/s: seen in 4, not 3.
+  const double rate = CountRate(options, 5.0, 0.75);
+  EXPECT_EQ(RequiredRun(options, rate), 3);
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 3}), options, rate));
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4}), options, rate));
+  // A faster camera keeps its own rate where it asks more than the walk.
+  EXPECT_DOUBLE_EQ(CountRate(options, 10.0, 0.75), 10.0);
+  EXPECT_DOUBLE_EQ(CountRate(options, 10.0, 0.25), 20.0);
+  options.reference_speed_mps = -1.0;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(CountRuleTest, TotalFramesCountRunsOfAnyLength) {
   // Two frames from each side of a row, joined: no run of three, four frames in all.
   const Track joined = TrackWithFrames(0, {10, 11, 150, 151});
