@@ -46,8 +46,9 @@ double CountRate(const CountRuleOptions& options, double frame_rate_hz, double s
       !(speed_mps > 0.0) || speed_mps >= options.reference_speed_mps) {
     return frame_rate_hz;
   }
-  return std::max(frame_rate_hz,
-                  options.reference_rate_hz * options.reference_speed_mps / speed_mps);
+  // A rig that stands still for most of the session must not ask for endless frames.
+  const double speed = std::max(speed_mps, options.reference_speed_mps / kMaxWalkScale);
+  return std::max(frame_rate_hz, options.reference_rate_hz * options.reference_speed_mps / speed);
 }
 
 int RequiredRun(const CountRuleOptions& options, double frame_rate_hz) {

@@ -15,7 +15,7 @@
 //   carried at `speed` sees a track as one at reference_rate x reference_speed / speed would at
 //   the reference speed. CountRate is the larger of that and the camera's own rate (not their
 //   product: the two together asked too much of a 10 Hz camera at 0.75 m/s, see
-//   LocalizeOptions::count).
+//   LocalizeOptions::count). A walk slower than reference / kMaxWalkScale counts as that.
 // - `min_total_frames` (ours, 0: off): a track also counts when seen in more than this many
 //   frames in all, in runs of any length (scaled with the rate as the run). A fruit seen in two
 //   frames from each side of a row, its fragments joined (tracking/fragment_merge.h), is seen in
@@ -29,6 +29,8 @@
 #include "tracking/tracking_stats.h"
 
 namespace orchard::tracking {
+
+inline constexpr double kMaxWalkScale = 2.0;
 
 struct CountRuleOptions {
   int min_consecutive_frames = 3;  // counted when the longest run is strictly longer

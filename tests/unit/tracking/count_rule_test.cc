@@ -82,14 +82,17 @@ TEST(CountRuleTest, ASlowWalkRaisesTheRateTheRuleSees) {
   EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 1.2), 5.0);  // never below the camera's rate
   EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 1.0), 5.0);
   EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 0.5), 10.0);
+  // Standing still for most of the session: at most kMaxWalkScale.
+  EXPECT_DOUBLE_EQ(CountRate(options, 5.0, 0.01), 5.0 * kMaxWalkScale);
   // At 0.75 m/s a 5 Hz camera gives a track the frames of 6.7 Hz at 1 m/s: seen in 4, not 3.
   const double rate = CountRate(options, 5.0, 0.75);
   EXPECT_EQ(RequiredRun(options, rate), 3);
   EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 3}), options, rate));
   EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {1, 2, 3, 4}), options, rate));
-  // A faster camera keeps its own rate where it asks more than the walk.
+  // The larger of the camera's rate and the walk's.
   EXPECT_DOUBLE_EQ(CountRate(options, 10.0, 0.75), 10.0);
-  EXPECT_DOUBLE_EQ(CountRate(options, 10.0, 0.25), 20.0);
+  EXPECT_DOUBLE_EQ(CountRate(options, 6.0, 0.5), 10.0);
+  EXPECT_DOUBLE_EQ(CountRate(options, 10.0, 0.25), 10.0);
   options.reference_speed_mps = -1.0;
   EXPECT_FALSE(options.Validate().ok());
 }
