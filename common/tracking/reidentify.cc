@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numeric>
 #include <optional>
 #include <thread>
@@ -67,6 +68,71 @@ std::optional<double> MeanIoU(const geometry::CameraModel& camera,
   }
   if (count == 0) return std::nullopt;
   return sum / count;
+}
+
+// The axis-aligned box (map frame) holding every pooled point of a track.
+struct Bounds {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hi = Eigen::Vector3d::Zero();
+};
+
+Bounds BoundsOf(const std::vector<Eigen::Vector3f>& points) {
+  Bounds b;
+  if (points.empty()) return b;
+  b.lo = b.hi = points.front().cast<double>();
+  for (const Eigen::Vector3f& p : points) {
+    b.lo = b.lo.cwiseMin(p.cast<double>());
+    b.hi = b.hi.cwiseMax(p.cast<double>());
+  }
+  return b;
+}
+
+// A pixel rectangle holding the footprint of any points inside `b`, or nullopt when none is
+// known (a corner behind the camera or far outside the image). The image of a box under a
+// pinhole is the hull of its corners' images; the footprint grows beyond its points by its hull
+// radius, at most a quarter of its width with the spacing estimated from the points (else
+// max_splat_radius_px), plus rounding; 5 % of the width more for a lens's distortion.
+std::optional<cv::Rect2d> FootprintBound(const geometry::CameraModel& camera,
+                                         const geometry::Pose& camera_from_map, const Bounds& b,
+                                         const FootprintOptions& fp) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? b.hi.x() : b.lo.x(), (k & 2) ? b.hi.y() : b.lo.y(),
+                                 (k & 4) ? b.hi.z() : b.lo.z());
+    const Eigen::Vector3d p = camera_from_map * corner;
+    if (p.z() < fp.min_depth_m) return std::nullopt;
+    const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, p);
+    if (!pixel || std::abs(pixel->x() - 0.5 * camera.width) > 1.5 * camera.width ||
+        std::abs(pixel->y() - 0.5 * camera.height) > 1.5 * camera.height) {
+      return std::nullopt;
+    }
+    x0 = std::min(x0, pixel->x());
+    y0 = std::min(y0, pixel->y());
+    x1 = std::max(x1, pixel->x());
+    y1 = std::max(y1, pixel->y());
+  }
+  const double width = std::max(x1 - x0, y1 - y0);
+  const bool hull_bound = fp.mode == FootprintMode::kConvexHull && fp.point_spacing_m == 0.0;
+  const double grow = hull_bound ? std::clamp(fp.hull_grow_scale * width, fp.min_splat_radius_px,
+                                              fp.max_splat_radius_px)
+                                 : fp.max_splat_radius_px;
+  const double margin = grow + 2.0 + 0.05 * width;
+  return cv::Rect2d(x0 - margin, y0 - margin, x1 - x0 + 2 * margin, y1 - y0 + 2 * margin);
+}
+
+// Whether the footprints of the two tracks may touch in some chosen view.
+bool MayOverlap(const geometry::CameraModel& camera, absl::Span<const fusion::CameraView> views,
+                const std::vector<int64_t>& frames, const Bounds& a, const Bounds& b,
+                const FootprintOptions& fp) {
+  for (int64_t frame : frames) {
+    const fusion::CameraView* view = FindView(views, frame);
+    if (view == nullptr) continue;
+    const geometry::Pose camera_from_map = view->map_from_camera.inverse();
+    const std::optional<cv::Rect2d> ra = FootprintBound(camera, camera_from_map, a, fp);
+    const std::optional<cv::Rect2d> rb = FootprintBound(camera, camera_from_map, b, fp);
+    if (!ra || !rb || (*ra & *rb).area() > 0.0) return true;
+  }
+  return false;
 }
 
 std::vector<int64_t> ChosenFrames(const std::vector<int64_t>& frames_a,
@@ -220,8 +286,11 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
     double iou = 0.0;
   };
   std::vector<std::vector<Eigen::Vector3f>> points(n);
+  std::vector<Bounds> bounds(n);
   for (int i = 0; i < n; ++i) {
-    if (track_positions[i]) points[i] = PooledPoints(tracks[i], options.max_points_per_track);
+    if (!track_positions[i]) continue;
+    points[i] = PooledPoints(tracks[i], options.max_points_per_track);
+    bounds[i] = BoundsOf(points[i]);
   }
   std::vector<std::pair<int, int>> tested;
   for (const auto& [a, b] : NeighbourPairs(track_positions, options.max_distance_m)) {
@@ -233,22 +302,69 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
     tested.emplace_back(a, b);
   }
   report.pairs_tested = static_cast<int64_t>(tested.size());
-  // Condition (1) for every tested pair, split over the threads (each writes its own slots).
+  // The chosen views of every pair the bounds cannot rule out, then each track's footprint once
+  // per view it is needed in, then condition (1) from those (the same IoUs as MeanIoU's).
+  std::vector<std::vector<int64_t>> chosen(tested.size());
+  std::vector<std::vector<int64_t>> needed(n);
+  for (size_t k = 0; k < tested.size(); ++k) {
+    const auto [a, b] = tested[k];
+    chosen[k] = ChosenFrames(frames[a], frames[b], options.views_per_side);
+    if (options.prune_by_bounds &&
+        !MayOverlap(camera, views, chosen[k], bounds[a], bounds[b], options.footprint)) {
+      ++report.pairs_pruned;
+      chosen[k].clear();
+      continue;
+    }
+    needed[a].insert(needed[a].end(), chosen[k].begin(), chosen[k].end());
+    needed[b].insert(needed[b].end(), chosen[k].begin(), chosen[k].end());
+  }
+  std::vector<std::vector<ProjectedMask>> footprints(n);
+  auto project = [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      std::vector<int64_t>& f = needed[i];
+      std::sort(f.begin(), f.end());
+      f.erase(std::unique(f.begin(), f.end()), f.end());
+      footprints[i].resize(f.size());
+      for (size_t j = 0; j < f.size(); ++j) {
+        if (const fusion::CameraView* view = FindView(views, f[j])) {
+          footprints[i][j] =
+              ProjectFootprint(camera, view->map_from_camera, points[i], options.footprint);
+        }
+      }
+    }
+  };
+  auto footprint = [&](int track, int64_t frame) -> const ProjectedMask& {
+    const std::vector<int64_t>& f = needed[track];
+    return footprints[track][std::lower_bound(f.begin(), f.end(), frame) - f.begin()];
+  };
   std::vector<std::optional<double>> ious(tested.size());
   auto score = [&](size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
       const auto [a, b] = tested[k];
-      ious[k] = MeanIoU(camera, views, ChosenFrames(frames[a], frames[b], options.views_per_side),
-                        points[a], points[b], options.footprint);
+      double sum = 0.0;
+      int count = 0;
+      for (int64_t frame : chosen[k]) {
+        if (FindView(views, frame) == nullptr) continue;
+        const ProjectedMask& fa = footprint(a, frame);
+        const ProjectedMask& fb = footprint(b, frame);
+        if (fa.empty() && fb.empty()) continue;
+        sum += MaskIoU(fa.box, fa.mask, fa.area_px, fb.box, fb.mask, fb.area_px);
+        ++count;
+      }
+      if (count > 0) ious[k] = sum / count;
     }
   };
-  const size_t workers = std::min<size_t>(std::max(1, options.threads), tested.size() / 32 + 1);
-  std::vector<std::thread> threads;
-  for (size_t w = 1; w < workers; ++w) {
-    threads.emplace_back(score, tested.size() * w / workers, tested.size() * (w + 1) / workers);
-  }
-  score(0, tested.size() / workers);
-  for (std::thread& t : threads) t.join();
+  auto in_parallel = [&](size_t size, const std::function<void(size_t, size_t)>& work) {
+    const size_t workers = std::min<size_t>(std::max(1, options.threads), size / 32 + 1);
+    std::vector<std::thread> threads;
+    for (size_t w = 1; w < workers; ++w) {
+      threads.emplace_back(work, size * w / workers, size * (w + 1) / workers);
+    }
+    work(0, size / workers);
+    for (std::thread& t : threads) t.join();
+  };
+  in_parallel(static_cast<size_t>(n), project);
+  in_parallel(tested.size(), score);
   std::vector<Candidate> candidates;
   for (size_t k = 0; k < tested.size(); ++k) {
     if (!ious[k] || *ious[k] <= options.min_iou) continue;

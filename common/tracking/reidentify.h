@@ -35,6 +35,10 @@ struct ReidOptions {
   int threads = 1;
   // Each track's pooled observation points are subsampled to at most this many.
   int max_points_per_track = 2000;
+  // Skip the projection of a pair whose points' bounding boxes, projected and grown by what a
+  // footprint can grow, are apart in every chosen view: its IoU is 0, so the merges do not
+  // change (reidentify_test compares both); only time is saved.
+  bool prune_by_bounds = true;
   FootprintOptions footprint;
 
   absl::Status Validate() const;

@@ -41,7 +41,8 @@ struct ReidReport {
   int64_t tracks_without_position = 0;
   int64_t pairs_within_distance = 0;
   int64_t pairs_sharing_frames = 0;      // rejected by condition (2) before projection
-  int64_t pairs_tested = 0;              // projected and IoU computed
+  int64_t pairs_tested = 0;              // disjoint frames: IoU computed or pruned
+  int64_t pairs_pruned = 0;              // of those, apart in every view (IoU 0, not projected)
   int64_t pairs_above_iou = 0;           // condition (1) held
   int64_t merges_blocked_by_frames = 0;  // (1) held but earlier merges made the frames overlap
   int64_t merges = 0;

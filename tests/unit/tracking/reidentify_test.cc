@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -220,6 +222,59 @@ TEST(ReidentifyTest, ThreadsGiveTheSameMerges) {
   EXPECT_EQ(three->report.pairs_above_iou, one->report.pairs_above_iou);
   EXPECT_EQ(three->report.merged, one->report.merged);
   EXPECT_EQ(three->tracks.size(), one->tracks.size());
+}
+
+// Pruning by bounding balls must not change a merge, nor drop a pair with any footprint
+// overlap: with min_iou 0 every pair of non-zero IoU is a candidate, pruned or not.
+TEST(ReidentifyTest, PruningByBoundsChangesNoCandidate) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(0.0, 1.2), y(-0.3, 0.3), z(0.9, 1.6), r(0.01, 0.04);
+  std::vector<Sphere> fruits;
+  for (int i = 0; i < 60; ++i) fruits.push_back({{x(rng), y(rng), z(rng)}, r(rng)});
+  const Session session = TrackSession(
+      fruits, 24, [](int fruit, int frame) { return frame < 8 + fruit % 4 || frame > 11; });
+  ReidOptions off;
+  off.max_distance_m = 0.4;
+  off.min_iou = 0.0;
+  off.prune_by_bounds = false;
+  ReidOptions on = off;
+  on.prune_by_bounds = true;
+  const absl::StatusOr<ReidResult> plain =
+      Reidentify(TestCamera(), session.views, session.tracks, off);
+  const absl::StatusOr<ReidResult> pruned =
+      Reidentify(TestCamera(), session.views, session.tracks, on);
+  ASSERT_TRUE(plain.ok() && pruned.ok());
+  EXPECT_EQ(plain->report.pairs_pruned, 0);
+  EXPECT_GT(pruned->report.pairs_pruned, plain->report.pairs_tested / 4);
+  EXPECT_EQ(pruned->report.pairs_tested, plain->report.pairs_tested);
+  EXPECT_EQ(pruned->report.pairs_above_iou, plain->report.pairs_above_iou);
+  EXPECT_EQ(pruned->report.merged, plain->report.merged);
+  // The reference: every pair within the gate with disjoint frames, scored by ReidIoU.
+  int64_t tested = 0, above = 0;
+  for (size_t i = 0; i < session.tracks.size(); ++i) {
+    for (size_t j = i + 1; j < session.tracks.size(); ++j) {
+      const Track& a = session.tracks[i];
+      const Track& b = session.tracks[j];
+      if ((*MeanCentroid(a) - *MeanCentroid(b)).norm() > off.max_distance_m) continue;
+      const std::vector<int64_t> fa = FrameSet(a), fb = FrameSet(b);
+      std::vector<int64_t> shared;
+      std::set_intersection(fa.begin(), fa.end(), fb.begin(), fb.end(), std::back_inserter(shared));
+      if (!shared.empty()) continue;
+      ++tested;
+      const std::optional<double> iou = ReidIoU(TestCamera(), session.views, a, b, off);
+      above += iou && *iou > off.min_iou;
+    }
+  }
+  EXPECT_EQ(plain->report.pairs_tested, tested);
+  EXPECT_EQ(plain->report.pairs_above_iou, above);
+  EXPECT_GT(above, 100);
+
+  on.min_iou = off.min_iou = 0.1;
+  const absl::StatusOr<ReidResult> a = Reidentify(TestCamera(), session.views, session.tracks, off);
+  const absl::StatusOr<ReidResult> b = Reidentify(TestCamera(), session.views, session.tracks, on);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_GT(a->report.merges, 20);
+  EXPECT_EQ(b->report.merged, a->report.merged);
 }
 
 }  // namespace
