@@ -148,10 +148,13 @@ struct LocalizeOptions {
   // Re-identification gates: METHOD.md's (ours) values are 0.10 m and IoU 0.3. With tracks of
   // both sides of a row (front caps ~4/3 r apart) they left a third of the duplicates unmerged
   // on the tuning seed (row 101: count error 19.6 % -> 3.8 % with these); merges still need
-  // disjoint frame sets.
+  // disjoint frame sets. The distance went from 0.20 to 0.30 m a round later: the rows' second
+  // tracks of matched fruit lay 10-30 cm from their first (sum of absolute session errors, tuning
+  // row 404 17.7 -> 12.2 points, season 11 10.3 -> 10.2; 0.25 m: 16.3 / 10.5; 0.40 m: 12.8 /
+  // 11.2, with real neighbours merged).
   tracking::ReidOptions reid = [] {
     tracking::ReidOptions r;
-    r.max_distance_m = 0.20;
+    r.max_distance_m = 0.30;
     r.min_iou = 0.10;
     return r;
   }();

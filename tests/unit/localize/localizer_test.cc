@@ -244,7 +244,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   invalid.small_fruit.min_total_frames = -1;
   EXPECT_FALSE(invalid.Validate().ok());
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
-  EXPECT_EQ(back["reid.max_distance_m"], 0.20);
+  EXPECT_EQ(back["reid.max_distance_m"], 0.30);
 }
 
 TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
