@@ -151,11 +151,14 @@ struct LocalizeOptions {
   // disjoint frame sets. The distance went from 0.20 to 0.30 m a round later: the rows' second
   // tracks of matched fruit lay 10-30 cm from their first (sum of absolute session errors, tuning
   // row 404 17.7 -> 12.2 points, season 11 10.3 -> 10.2; 0.25 m: 16.3 / 10.5; 0.40 m: 12.8 /
-  // 11.2, with real neighbours merged).
+  // 11.2, with real neighbours merged). Three views from each side instead of two: tuning 22.8
+  // -> 21.7 points (rows 404 and 403, season 11), held out 18.1 -> 17.4 (row 202, season 303, row
+  // 401) and season 304 4.0 -> 3.3.
   tracking::ReidOptions reid = [] {
     tracking::ReidOptions r;
     r.max_distance_m = 0.30;
     r.min_iou = 0.10;
+    r.views_per_side = 3;
     return r;
   }();
   // (ours) After sizing, the visibility rule and refinement, tracks with disjoint frames whose

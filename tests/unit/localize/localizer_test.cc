@@ -245,6 +245,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_FALSE(invalid.Validate().ok());
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
   EXPECT_EQ(back["reid.max_distance_m"], 0.30);
+  EXPECT_EQ(back["reid.views_per_side"], 3);
 }
 
 TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
