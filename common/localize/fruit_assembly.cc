@@ -104,7 +104,7 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     ORCHARD_RETURN_IF_ERROR(timer.Begin("reidentify", 0.1));
     if (!options.reid.enabled) return absl::OkStatus();
     const size_t before = tracks.size();
-    tracking::ReidOptions reid_options = options.reid;
+    tracking::ReidOptions reid_options = options.EffectiveReid();
     reid_options.threads = std::max(1, options.pipeline.threads);
     ORCHARD_ASSIGN_OR_RETURN(
         tracking::ReidResult merged,

@@ -54,7 +54,7 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("tracking", tracking.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("count", count.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("refinement", refinement.Validate()));
-  ORCHARD_RETURN_IF_ERROR(Prefixed("reid", reid.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("reid", EffectiveReid().Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sphere_merge", EffectiveSphereMerge().Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("fragment_merge", fragment_merge.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("sizing", sizing.Validate()));
@@ -76,6 +76,13 @@ tracking::SphereMergeOptions LocalizeOptions::EffectiveSphereMerge() const {
     m.max_shared_distance_fraction = segmentation.backend == "builtin" ? 0.6 : 0.0;
   }
   return m;
+}
+
+tracking::ReidOptions LocalizeOptions::EffectiveReid() const {
+  tracking::ReidOptions r = reid;
+  if (r.views_per_side == kAutoReidViews)
+    r.views_per_side = segmentation.backend == "builtin" ? 2 : 3;
+  return r;
 }
 
 }  // namespace orchard::localize

@@ -83,6 +83,8 @@ struct PipelineOptions {
 
 // sphere_merge.max_shared_distance_fraction: chosen by the segmentation backend.
 inline constexpr double kAutoSharedDistance = -1.0;
+// reid.views_per_side: chosen by the segmentation backend.
+inline constexpr int kAutoReidViews = 0;
 
 struct LocalizeOptions {
   segmentation::SegmenterOptions segmentation;
@@ -151,14 +153,16 @@ struct LocalizeOptions {
   // disjoint frame sets. The distance went from 0.20 to 0.30 m a round later: the rows' second
   // tracks of matched fruit lay 10-30 cm from their first (sum of absolute session errors, tuning
   // row 404 17.7 -> 12.2 points, season 11 10.3 -> 10.2; 0.25 m: 16.3 / 10.5; 0.40 m: 12.8 /
-  // 11.2, with real neighbours merged). Three views from each side instead of two: tuning 22.8
-  // -> 21.7 points (rows 404 and 403, season 11), held out 18.1 -> 17.4 (row 202, season 303, row
-  // 401) and season 304 4.0 -> 3.3.
+  // 11.2, with real neighbours merged). Views: the default, 0, means three from each side with a
+  // per-instance detector (masks from the bag, ONNX) and two with the built-in segmenter. Three
+  // instead of two with masks: tuning 22.8 -> 21.7 points (rows 404 and 403, season 11), held
+  // out 18.1 -> 17.4 (row 202, season 303, row 401), season 304 4.0 -> 3.3; with the built-in
+  // segmenter tuning row 403 read +5.8 -> +7.0 % (its pieces of one fruit merged less).
   tracking::ReidOptions reid = [] {
     tracking::ReidOptions r;
     r.max_distance_m = 0.30;
     r.min_iou = 0.10;
-    r.views_per_side = 3;
+    r.views_per_side = kAutoReidViews;
     return r;
   }();
   // (ours) After sizing, the visibility rule and refinement, tracks with disjoint frames whose
@@ -232,6 +236,8 @@ struct LocalizeOptions {
   absl::Status Validate() const;
   // `sphere_merge` with the automatic shared-frame gate resolved for `segmentation.backend`.
   tracking::SphereMergeOptions EffectiveSphereMerge() const;
+  // `reid` with the automatic views per side resolved for `segmentation.backend`.
+  tracking::ReidOptions EffectiveReid() const;
 };
 
 }  // namespace orchard::localize

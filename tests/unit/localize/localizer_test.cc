@@ -245,7 +245,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_FALSE(invalid.Validate().ok());
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
   EXPECT_EQ(back["reid.max_distance_m"], 0.30);
-  EXPECT_EQ(back["reid.views_per_side"], 3);
+  EXPECT_EQ(back["reid.views_per_side"], kAutoReidViews);
 }
 
 TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
@@ -265,6 +265,20 @@ TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
             absl::StatusCode::kInvalidArgument);
   o.segmentation.backend = "builtin";
   EXPECT_EQ(ApplyOptionsJson({{"segmentation.builtin.morph_size", 4}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(OptionsTableTest, ReidViewsFollowTheBackendUnlessSet) {
+  LocalizeOptions o;
+  o.segmentation.backend = "masks";
+  EXPECT_EQ(o.EffectiveReid().views_per_side, 3);
+  o.segmentation.backend = "onnx";
+  EXPECT_EQ(o.EffectiveReid().views_per_side, 3);
+  o.segmentation.backend = "builtin";
+  EXPECT_EQ(o.EffectiveReid().views_per_side, 2);
+  ASSERT_TRUE(ApplyOptionsJson({{"reid.views_per_side", 4}}, &o).ok());
+  EXPECT_EQ(o.EffectiveReid().views_per_side, 4);
+  EXPECT_EQ(ApplyOptionsJson({{"reid.views_per_side", -1}}, &o).code(),
             absl::StatusCode::kInvalidArgument);
 }
 
