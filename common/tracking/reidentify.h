@@ -37,7 +37,8 @@ struct ReidOptions {
   int max_points_per_track = 2000;
   // Skip the projection of a pair whose points' bounding boxes, projected and grown by what a
   // footprint can grow, are apart in every chosen view: its IoU is 0, so the merges do not
-  // change (reidentify_test compares both); only time is saved.
+  // change (reidentify_test compares both); only time is saved. The bound allows 5 % for lens
+  // distortion: turn it off for a strongly distorted (fisheye) camera.
   bool prune_by_bounds = true;
   FootprintOptions footprint;
 

@@ -246,6 +246,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["refinement.position_bound_m"], 0.05);
   EXPECT_EQ(back["reid.max_distance_m"], 0.30);
   EXPECT_EQ(back["reid.views_per_side"], kAutoReidViews);
+  EXPECT_EQ(back["reid.prune_by_bounds"], true);
 }
 
 TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
