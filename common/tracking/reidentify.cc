@@ -49,19 +49,17 @@ std::vector<int64_t> NearestFrames(const std::vector<int64_t>& frames,
   return nearest;
 }
 
-std::optional<double> MeanIoU(const geometry::CameraModel& camera,
-                              absl::Span<const fusion::CameraView> views,
-                              const std::vector<int64_t>& frames,
-                              const std::vector<Eigen::Vector3f>& points_a,
-                              const std::vector<Eigen::Vector3f>& points_b,
-                              const FootprintOptions& footprint) {
+// The mean IoU of two tracks' footprints over those of `frames` that have a view, skipping views
+// where both are empty; `footprints(view, frame)` gives the pair there.
+template <typename Footprints>
+std::optional<double> MeanIoU(absl::Span<const fusion::CameraView> views,
+                              const std::vector<int64_t>& frames, const Footprints& footprints) {
   double sum = 0.0;
   int count = 0;
   for (int64_t frame : frames) {
     const fusion::CameraView* view = FindView(views, frame);
     if (view == nullptr) continue;
-    const ProjectedMask a = ProjectFootprint(camera, view->map_from_camera, points_a, footprint);
-    const ProjectedMask b = ProjectFootprint(camera, view->map_from_camera, points_b, footprint);
+    const auto [a, b] = footprints(*view, frame);
     if (a.empty() && b.empty()) continue;
     sum += MaskIoU(a.box, a.mask, a.area_px, b.box, b.mask, b.area_px);
     ++count;
@@ -238,8 +236,13 @@ std::optional<double> ReidIoU(const geometry::CameraModel& camera,
                               const Track& b, const ReidOptions& options) {
   const std::vector<int64_t> frames =
       ChosenFrames(FrameSet(a), FrameSet(b), options.views_per_side);
-  return MeanIoU(camera, views, frames, PooledPoints(a, options.max_points_per_track),
-                 PooledPoints(b, options.max_points_per_track), options.footprint);
+  const std::vector<Eigen::Vector3f> points_a = PooledPoints(a, options.max_points_per_track);
+  const std::vector<Eigen::Vector3f> points_b = PooledPoints(b, options.max_points_per_track);
+  return MeanIoU(views, frames, [&](const fusion::CameraView& view, int64_t) {
+    return std::make_pair(
+        ProjectFootprint(camera, view.map_from_camera, points_a, options.footprint),
+        ProjectFootprint(camera, view.map_from_camera, points_b, options.footprint));
+  });
 }
 
 absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
@@ -303,7 +306,7 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
   }
   report.pairs_tested = static_cast<int64_t>(tested.size());
   // The chosen views of every pair the bounds cannot rule out, then each track's footprint once
-  // per view it is needed in, then condition (1) from those (the same IoUs as MeanIoU's).
+  // per view it is needed in, then condition (1) from those.
   std::vector<std::vector<int64_t>> chosen(tested.size());
   std::vector<std::vector<int64_t>> needed(n);
   for (size_t k = 0; k < tested.size(); ++k) {
@@ -341,17 +344,10 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
   auto score = [&](size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
       const auto [a, b] = tested[k];
-      double sum = 0.0;
-      int count = 0;
-      for (int64_t frame : chosen[k]) {
-        if (FindView(views, frame) == nullptr) continue;
-        const ProjectedMask& fa = footprint(a, frame);
-        const ProjectedMask& fb = footprint(b, frame);
-        if (fa.empty() && fb.empty()) continue;
-        sum += MaskIoU(fa.box, fa.mask, fa.area_px, fb.box, fb.mask, fb.area_px);
-        ++count;
-      }
-      if (count > 0) ious[k] = sum / count;
+      ious[k] = MeanIoU(views, chosen[k], [&, a = a, b = b](const fusion::CameraView&, int64_t f) {
+        return std::pair<const ProjectedMask&, const ProjectedMask&>(footprint(a, f),
+                                                                     footprint(b, f));
+      });
     }
   };
   auto in_parallel = [&](size_t size, const std::function<void(size_t, size_t)>& work) {
