@@ -176,6 +176,11 @@ struct LocalizeOptions {
   // them sharing frames); a per-instance detector (masks from the bag, ONNX) does not, and there
   // the merge took real neighbours (tuning season 11 08-13 +0.3 -> -1.3 %). So the default, -1,
   // means 0.6 with the built-in backend and 0 (never) otherwise.
+  // `diameter_floor` (off): each track's diameter in these rules at least that share of the
+  // session's median, as pieces are sized from their part. Built-in at 1.0: tuning row 403
+  // (10 Hz) +5.8 -> +3.3 %, held-out row 401 +12.9 -> +9.8 %; at 5 Hz the late sessions read
+  // lower (held-out row 202 08-13 -2.1 -> -3.7 %, season 303 07-19 -4.9 -> -5.8 %). No effect
+  // with masks (row 404, season 11 identical at 0.8).
   tracking::SphereMergeOptions sphere_merge = [] {
     tracking::SphereMergeOptions m;
     m.max_distance_fraction = 0.5;

@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "tracking/merge_groups.h"
+#include "tracking/visibility_rule.h"
 
 namespace orchard::tracking {
 namespace {
@@ -56,6 +57,9 @@ absl::Status SphereMergeOptions::Validate() const {
     return absl::InvalidArgumentError(
         "sphere merge max_shared_distance_fraction must be in [0, 1]");
   }
+  if (!(diameter_floor >= 0.0 && diameter_floor <= 1.0)) {
+    return absl::InvalidArgumentError("sphere merge diameter_floor must be in [0, 1]");
+  }
   if (!(max_shared_span_fraction > 0.0)) {
     return absl::InvalidArgumentError("sphere merge max_shared_span_fraction must be > 0");
   }
@@ -74,6 +78,18 @@ absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
                                                    centers.size(), " centres, ", diameters_m.size(),
                                                    " diameters"));
   }
+  std::vector<std::optional<double>> floored(diameters_m.begin(), diameters_m.end());
+  if (options.diameter_floor > 0.0) {
+    std::vector<double> sized;
+    for (const std::optional<double>& d : diameters_m) {
+      if (d && *d > 0.0) sized.push_back(*d);
+    }
+    const double floor_m = DiameterFloor(std::move(sized), options.diameter_floor);
+    for (std::optional<double>& d : floored) {
+      if (d && *d > 0.0) d = std::max(*d, floor_m);
+    }
+  }
+  diameters_m = floored;
   const int n = static_cast<int>(tracks.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);

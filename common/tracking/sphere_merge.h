@@ -30,6 +30,10 @@ struct SphereMergeOptions {
   // in the shared frames are compact (see above).
   double max_shared_distance_fraction = 0.0;
   double max_shared_span_fraction = 1.5;
+  // In these rules a track's diameter is at least this fraction of the median diameter of all
+  // the tracks (0: its own): a piece of a fruit is sized from its part, and two pieces of it
+  // read as two small fruit side by side.
+  double diameter_floor = 0.0;
 
   absl::Status Validate() const;
 };

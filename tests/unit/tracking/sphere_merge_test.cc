@@ -98,6 +98,34 @@ TEST(SphereMergeTest, MergesSplitPiecesOfOneFruitInSharedFramesOnlyWhenCloseAndC
   EXPECT_EQ(result->merges, 0);
 }
 
+TEST(SphereMergeTest, DiameterFloorJoinsPiecesSizedFromTheirPart) {
+  Scene scene;
+  // 0 and 1: two pieces of one 6 cm fruit, each sized 3 cm from its part, 2.5 cm apart in the
+  // same frames (30 px at 1 m); 2-4: whole fruit of 6 cm elsewhere set the session median.
+  scene.Add(WithMask(TrackOver(1, 0, 6), {100, 100, 15, 30}, 1.0), {0.0, 0.0, 0.0}, 0.03);
+  scene.Add(WithMask(TrackOver(2, 0, 6), {112, 100, 15, 30}, 1.0), {0.025, 0.0, 0.0}, 0.03);
+  for (int k = 0; k < 3; ++k) {
+    scene.Add(TrackOver(3 + k, 0, 6), {1.0 + k, 0.0, 0.0}, 0.06);
+  }
+  SphereMergeOptions options;
+  options.max_distance_fraction = 0.5;
+  options.max_shared_distance_fraction = 0.6;
+  absl::StatusOr<SphereMergeResult> result =
+      GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->merges, 0);  // 2.5 cm > 0.6 x 3 cm
+
+  options.diameter_floor = 0.8;  // 4.8 cm: 2.5 cm < 0.6 x 4.8, span 27 px < 1.5 x 4.8 cm
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  const std::vector<std::vector<int>> expected = {{0, 1}, {2}, {3}, {4}};
+  EXPECT_EQ(result->groups, expected);
+  EXPECT_EQ(result->merges_with_shared_frames, 1);
+
+  options.diameter_floor = 1.5;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(SphereMergeTest, RejectsBadInput) {
   Scene scene;
   scene.Add(TrackOver(1, 0, 1), {0.0, 0.0, 0.0}, 0.05);
