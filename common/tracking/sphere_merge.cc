@@ -78,18 +78,20 @@ absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
                                                    centers.size(), " centres, ", diameters_m.size(),
                                                    " diameters"));
   }
-  std::vector<std::optional<double>> floored(diameters_m.begin(), diameters_m.end());
+  // With a floor, the rules below see the floored diameters.
+  std::vector<std::optional<double>> floored;
   if (options.diameter_floor > 0.0) {
     std::vector<double> sized;
     for (const std::optional<double>& d : diameters_m) {
       if (d && *d > 0.0) sized.push_back(*d);
     }
     const double floor_m = DiameterFloor(std::move(sized), options.diameter_floor);
+    floored.assign(diameters_m.begin(), diameters_m.end());
     for (std::optional<double>& d : floored) {
       if (d && *d > 0.0) d = std::max(*d, floor_m);
     }
+    diameters_m = floored;
   }
-  diameters_m = floored;
   const int n = static_cast<int>(tracks.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
