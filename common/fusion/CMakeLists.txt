@@ -1,4 +1,5 @@
 add_library(orchard_fusion
+  extrinsic_check.cc
   fuse_frame.cc
   point_window.cc
   pose_corrector.cc

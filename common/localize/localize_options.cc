@@ -51,6 +51,7 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("window", window.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("pose_correction", pose_correction.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("fusion", fusion.Validate()));
+  ORCHARD_RETURN_IF_ERROR(Prefixed("extrinsic_check", extrinsic_check.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("tracking", tracking.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("count", count.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("refinement", refinement.Validate()));

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "fusion/extrinsic_check.h"
 #include "fusion/fuse_frame.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
@@ -120,6 +121,9 @@ struct LocalizeOptions {
     return p;
   }();
   fusion::FusionOptions fusion;
+  // (ours) A check of the stated LiDAR-camera rotation against the session's masks
+  // (fusion/extrinsic_check.h): it warns, it never changes the result.
+  fusion::ExtrinsicCheckOptions extrinsic_check;
   tracking::TrackerOptions tracking;
   // The count rule: (ours) more than 2 consecutive frames at the simulator's 5 Hz camera, where
   // METHOD.md says more than 3: with the visibility rule (pipeline) removing the fruits seen only

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/base/status_macros.h"
+#include "fusion/extrinsic_check.h"
 #include "fusion/fuse_frame.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
@@ -48,7 +49,8 @@ class SessionLocalizer::Impl {
         corrector_(options_.pose_correction),
         window_(options_.window),
         map_(fusion::VoxelMapOptions{options_.pipeline.map_voxel_m}),
-        tracker_(options_.tracking) {}
+        tracker_(options_.tracking),
+        extrinsic_check_(options_.extrinsic_check) {}
 
   absl::Status SetRig(const RigState& rig) {
     ORCHARD_RETURN_IF_ERROR(rig.camera.Validate());
@@ -122,6 +124,9 @@ class SessionLocalizer::Impl {
     summary_.stage_seconds["stream.track"] = track_s_;
     summary_.stage_seconds["stream.accumulate"] = accumulate_s_ - correct_s_;
     summary_.stage_seconds["stream.pose_correction"] = correct_s_;
+    const Clock::time_point check_start = Clock::now();
+    ReportExtrinsicCheck();
+    summary_.stage_seconds["stream.extrinsic_check"] = extrinsic_s_ + Seconds(check_start);
     if (options_.pose_correction.enabled) {
       const auto& st = corrector_.stats();
       summary_.pose_correction = absl::StrFormat(
@@ -147,7 +152,10 @@ class SessionLocalizer::Impl {
     AssemblyInput input{rig_->camera,  tracker_.views(), std::move(tracks),
                         map_.Points(), layout_,          first_pose_xy_};
     AttachGeoreference(input);
-    return AssembleFruits(options_, std::move(input), std::move(summary_), stage);
+    absl::StatusOr<LocalizeResult> result =
+        AssembleFruits(options_, std::move(input), std::move(summary_), stage);
+    if (result.ok()) result->extrinsic_check = std::move(extrinsic_result_);
+    return result;
   }
 
  private:
@@ -303,10 +311,17 @@ class SessionLocalizer::Impl {
       ++summary_.frames_skipped["no LiDAR points around image time"];
       return absl::OkStatus();
     }
-    ORCHARD_ASSIGN_OR_RETURN(
-        std::vector<fusion::Observation> observations,
-        fusion::FuseFrame(rig_->camera, view, gathered_.view(), *instances, options_.fusion));
+    fusion::ProjectPoints(rig_->camera, view.map_from_camera.inverse(), gathered_.view(),
+                          options_.fusion.projection(), &projected_);
+    ORCHARD_ASSIGN_OR_RETURN(std::vector<fusion::Observation> observations,
+                             fusion::FuseFrame(rig_->camera, view, projected_, gathered_.view(),
+                                               *instances, options_.fusion));
     fuse_s_ += Seconds(t0);
+    if (extrinsic_check_.Wants(summary_.frames_processed)) {
+      t0 = Clock::now();
+      extrinsic_check_.AddFrame(rig_->camera, view, projected_, gathered_.view(), *instances);
+      extrinsic_s_ += Seconds(t0);
+    }
     summary_.detections += static_cast<int64_t>(observations.size());
     for (const fusion::Observation& o : observations) {
       if (o.HasPoints()) ++summary_.detections_with_points;
@@ -316,6 +331,23 @@ class SessionLocalizer::Impl {
     track_s_ += Seconds(t0);
     ++summary_.frames_processed;
     return absl::OkStatus();
+  }
+
+  void ReportExtrinsicCheck() {
+    if (!options_.extrinsic_check.enabled) return;
+    extrinsic_result_ = extrinsic_check_.Result();
+    const fusion::ExtrinsicCheckResult& r = *extrinsic_result_;
+    summary_.extrinsic_check = r.BriefReport();
+    if (!r.inconsistent) return;
+    const Eigen::Vector3d& t = r.best_turn_deg;
+    summary_.warnings.push_back(absl::StrFormat(
+        "the LiDAR-camera extrinsic rotation looks off by about %.2f deg%s: the masks fit the "
+        "LiDAR depth best with the camera turned by (%+.2f, %+.2f, %+.2f) deg about its x, y, z "
+        "axes (mask-ring depth contrast %.3f stated, %.3f turned, %.1f standard errors, "
+        "%d masks in %d frames); check the calibration (camera frame, /tf_static or "
+        "calibration file)",
+        t.norm(), r.at_search_limit ? " or more" : "", t.x(), t.y(), t.z(), r.score_stated,
+        r.score_best, r.z, r.masks, r.frames));
   }
 
   // GPS fixes at times the trajectory covers become (map position, fix) pairs.
@@ -361,7 +393,10 @@ class SessionLocalizer::Impl {
   fusion::PointWindow window_;
   fusion::VoxelMap map_;
   fusion::PointCloud gathered_;
+  fusion::ProjectedPoints projected_;
   tracking::FrameTracker tracker_;
+  fusion::ExtrinsicCheck extrinsic_check_;
+  std::optional<fusion::ExtrinsicCheckResult> extrinsic_result_;
   std::deque<fusion::LidarScan> pending_scans_;
   std::deque<PendingFrame> pending_frames_;
   std::deque<fusion::GpsSample> pending_gps_;
@@ -369,6 +404,7 @@ class SessionLocalizer::Impl {
   LocalizeSummary summary_;
   Eigen::Vector2d first_pose_xy_ = Eigen::Vector2d::Zero();
   double segment_wait_s_ = 0, fuse_s_ = 0, track_s_ = 0, accumulate_s_ = 0, correct_s_ = 0;
+  double extrinsic_s_ = 0;
 };
 
 absl::StatusOr<std::unique_ptr<SessionLocalizer>> SessionLocalizer::Create(

@@ -14,6 +14,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "fusion/extrinsic_check.h"
 #include "fusion/sensor_data.h"
 #include "geometry/camera_model.h"
 #include "geometry/georeference.h"
@@ -80,6 +81,7 @@ struct LocalizeSummary {
   int64_t gps_fixes = 0;        // received
   std::string georeference;     // the GPS georeference's brief report, or why there is none
   std::string pose_correction;  // LiDAR pose correction report (empty: disabled)
+  std::string extrinsic_check;  // the extrinsic rotation check's report (empty: disabled)
   std::string refinement_report;
   bool refinement_converged = false;
   double refinement_initial_cost = 0.0;
@@ -94,6 +96,7 @@ struct LocalizeResult {
   std::vector<LocalizedFruit> fruits;
   std::vector<LocalizedTree> trees;
   std::optional<geometry::Georeference> georeference;  // the session's map frame on the earth
+  std::optional<fusion::ExtrinsicCheckResult> extrinsic_check;  // when enabled
   LocalizeSummary summary;
 };
 

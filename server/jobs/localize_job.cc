@@ -146,6 +146,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tree_source", s.tree_source},
           {"gps_fixes", s.gps_fixes},
           {"pose_correction", s.pose_correction},
+          {"extrinsic_check", s.extrinsic_check},
           {"refinement",
            {{"report", s.refinement_report},
             {"usable", s.refinement_converged},

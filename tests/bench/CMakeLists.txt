@@ -42,3 +42,11 @@ if(TARGET orchard_fusion AND TARGET orchard_bag AND TARGET orchard_trees AND TAR
     orchard_fusion orchard_bag orchard_trees orchard_eval_input orchard_localize orchard_sim)
   orchard_warnings(pose_correction_bench)
 endif()
+
+# The LiDAR-camera extrinsic check on a session bag with masks: report, time, per-axis profile.
+if(TARGET orchard_localize AND TARGET orchard_jobs)
+  add_executable(extrinsic_check_bench extrinsic_check_bench.cc)
+  target_include_directories(extrinsic_check_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(extrinsic_check_bench PRIVATE orchard_jobs orchard_bag orchard_localize)
+  orchard_warnings(extrinsic_check_bench)
+endif()

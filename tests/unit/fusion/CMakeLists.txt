@@ -1,4 +1,5 @@
 add_executable(fusion_test
+  extrinsic_check_test.cc
   fuse_frame_test.cc
   point_window_test.cc
   pose_corrector_test.cc

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "common/base/status_macros.h"
 #include "localize/options_table.h"
 #include "tests/unit/localize/synthetic_scene.h"
 
@@ -67,6 +68,44 @@ TEST(SessionLocalizerTest, CountsLocatesAndSizesEverySphere) {
   EXPECT_FALSE(stages.empty());
   EXPECT_GT(result->summary.stage_seconds.count("refine"), 0u);
   EXPECT_NEAR(result->summary.walk_speed_mps, SceneOptions{}.speed_mps, 0.01);
+}
+
+// The stated camera rotation off by `error_deg` about a fixed axis; the scene is rendered with
+// the true one.
+absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg) {
+  SceneOptions so;
+  so.fruits = 30;
+  SyntheticScene scene = MakeScene(so);
+  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
+  scene.rig.body_from_camera.linear() = scene.rig.body_from_camera.linear() *
+                                        Eigen::AngleAxisd(error_deg * M_PI / 180.0, axis).matrix();
+  LocalizeOptions o = MaskOptions();
+  o.extrinsic_check.every_n_frames = 1;
+  o.extrinsic_check.min_masks = 100;
+  auto localizer = SessionLocalizer::Create(o);
+  if (!localizer.ok()) return localizer.status();
+  ORCHARD_RETURN_IF_ERROR(testing::Feed(scene, localizer->get()));
+  return (*localizer)->Finish();
+}
+
+bool WarnsOfExtrinsic(const LocalizeSummary& s) {
+  for (const std::string& w : s.warnings) {
+    if (w.find("extrinsic rotation looks off") != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(SessionLocalizerTest, ExtrinsicCheckWarnsOfARotatedCameraOnly) {
+  const absl::StatusOr<LocalizeResult> exact = RunWithExtrinsicError(0.0);
+  ASSERT_TRUE(exact.ok()) << exact.status();
+  EXPECT_NE(exact->summary.extrinsic_check.find("masks in"), std::string::npos)
+      << exact->summary.extrinsic_check;
+  EXPECT_FALSE(WarnsOfExtrinsic(exact->summary)) << exact->summary.extrinsic_check;
+  EXPECT_GT(exact->summary.stage_seconds.count("stream.extrinsic_check"), 0u);
+
+  const absl::StatusOr<LocalizeResult> rotated = RunWithExtrinsicError(0.7);
+  ASSERT_TRUE(rotated.ok()) << rotated.status();
+  EXPECT_TRUE(WarnsOfExtrinsic(rotated->summary)) << rotated->summary.extrinsic_check;
 }
 
 TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmallMasks) {

@@ -1,0 +1,356 @@
+#include "fusion/extrinsic_check.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace orchard::fusion {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr int kTilePx = 32;
+constexpr uint8_t kInMask = 1;
+constexpr uint8_t kInRing = 2;
+
+struct FloatCamera {
+  float fx, fy, cx, cy, k1, k2, p1, p2;
+};
+
+FloatCamera ToFloat(const geometry::CameraModel& c) {
+  return {static_cast<float>(c.fx), static_cast<float>(c.fy), static_cast<float>(c.cx),
+          static_cast<float>(c.cy), static_cast<float>(c.k1), static_cast<float>(c.k2),
+          static_cast<float>(c.p1), static_cast<float>(c.p2)};
+}
+
+// geometry::Project in float, rounded to the pixel as FuseFrame rounds.
+bool PixelOf(const FloatCamera& c, const Eigen::Vector3f& p, int* px, int* py) {
+  if (p.z() <= 1e-3f) return false;
+  const float x = p.x() / p.z(), y = p.y() / p.z();
+  const float r2 = x * x + y * y;
+  const float radial = 1.0f + c.k1 * r2 + c.k2 * r2 * r2;
+  const float xd = x * radial + 2.0f * c.p1 * x * y + c.p2 * (r2 + 2.0f * x * x);
+  const float yd = y * radial + c.p1 * (r2 + 2.0f * y * y) + 2.0f * c.p2 * x * y;
+  *px = static_cast<int>(std::floor(c.fx * xd + c.cx + 0.5f));
+  *py = static_cast<int>(std::floor(c.fy * yd + c.cy + 0.5f));
+  return true;
+}
+
+// The largest pixel shift a turn of `angle_rad` about any camera axis makes in the image.
+int MaxShiftPx(const geometry::CameraModel& camera, double angle_rad) {
+  const double half_diagonal = 0.5 * std::hypot(camera.width, camera.height);
+  const double f = std::max(camera.fx, camera.fy);
+  return static_cast<int>(std::ceil(angle_rad * std::max(f * 1.1, half_diagonal))) + 2;
+}
+
+std::vector<ExtrinsicMaskSample> SampleMasks(const geometry::CameraModel& camera,
+                                             const CameraView& view,
+                                             const ProjectedPoints& projected,
+                                             const PointCloudView& points,
+                                             const std::vector<segmentation::Instance>& instances,
+                                             const ExtrinsicCheckOptions& options) {
+  const cv::Rect image(0, 0, camera.width, camera.height);
+  cv::Mat any_mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  for (const segmentation::Instance& in : instances) {
+    const cv::Rect box = in.box & image;
+    if (box.area() == 0 || in.mask.size() != in.box.size()) continue;
+    cv::Mat dst = any_mask(box);
+    cv::bitwise_or(
+        dst, in.mask(cv::Rect(box.x - in.box.x, box.y - in.box.y, box.width, box.height)), dst);
+  }
+  const int shift = MaxShiftPx(camera, std::sqrt(3.0) * options.max_angle_deg * kDegToRad);
+  const int pad = options.ring_px + shift;
+  const cv::Mat ring_kernel = cv::getStructuringElement(
+      cv::MORPH_ELLIPSE, cv::Size(2 * options.ring_px + 1, 2 * options.ring_px + 1));
+
+  std::vector<ExtrinsicMaskSample> samples;
+  std::vector<cv::Mat> reach;  // per sample: pixels within the largest shift of mask or ring
+  for (const segmentation::Instance& in : instances) {
+    if (in.area_px < options.min_mask_px || in.mask.size() != in.box.size()) continue;
+    const cv::Rect area(in.box.x - pad, in.box.y - pad, in.box.width + 2 * pad,
+                        in.box.height + 2 * pad);
+    if ((area & image) != area) continue;  // at the image border: a turn would cut the ring
+    ExtrinsicMaskSample s;
+    s.area = area;
+    s.classes = cv::Mat(area.size(), CV_8UC1, cv::Scalar(0));
+    const cv::Rect inner(pad, pad, in.box.width, in.box.height);
+    in.mask.copyTo(s.classes(inner));
+    cv::Mat dilated;
+    cv::dilate(s.classes, dilated, ring_kernel);
+    for (int y = 0; y < area.height; ++y) {
+      uint8_t* c = s.classes.ptr<uint8_t>(y);
+      const uint8_t* d = dilated.ptr<uint8_t>(y);
+      const uint8_t* other = any_mask.ptr<uint8_t>(area.y + y) + area.x;
+      for (int x = 0; x < area.width; ++x) {
+        if (c[x] != 0) {
+          c[x] = kInMask;
+        } else if (d[x] != 0 && other[x] == 0) {
+          c[x] = kInRing;
+        }
+      }
+    }
+    cv::Mat outside = s.classes == 0, distance;
+    cv::distanceTransform(outside, distance, cv::DIST_L2, 3);
+    reach.push_back(distance <= shift);
+    samples.push_back(std::move(s));
+  }
+  if (samples.empty()) return samples;
+
+  const int tiles_x = (camera.width + kTilePx - 1) / kTilePx;
+  const int tiles_y = (camera.height + kTilePx - 1) / kTilePx;
+  std::vector<std::vector<int>> tile_samples(static_cast<size_t>(tiles_x) * tiles_y);
+  for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
+    const cv::Rect& a = samples[k].area;
+    for (int ty = a.y / kTilePx; ty <= (a.y + a.height - 1) / kTilePx; ++ty) {
+      for (int tx = a.x / kTilePx; tx <= (a.x + a.width - 1) / kTilePx; ++tx) {
+        tile_samples[ty * tiles_x + tx].push_back(k);
+      }
+    }
+  }
+  const Eigen::Isometry3f camera_from_map = view.map_from_camera.inverse().cast<float>();
+  for (size_t i = 0; i < projected.size(); ++i) {
+    const int x = static_cast<int>(std::floor(projected.u[i] + 0.5f));
+    const int y = static_cast<int>(std::floor(projected.v[i] + 0.5f));
+    if (x < 0 || y < 0 || x >= camera.width || y >= camera.height) continue;
+    for (int k : tile_samples[(y / kTilePx) * tiles_x + x / kTilePx]) {
+      const cv::Rect& a = samples[k].area;
+      if (!a.contains(cv::Point(x, y)) || reach[k].at<uint8_t>(y - a.y, x - a.x) == 0) continue;
+      const uint32_t j = projected.index[i];
+      samples[k].points.push_back(camera_from_map *
+                                  Eigen::Vector3f(points.x[j], points.y[j], points.z[j]));
+    }
+  }
+  for (ExtrinsicMaskSample& s : samples) {
+    const size_t n = s.points.size();
+    const size_t cap = static_cast<size_t>(options.max_points_per_mask);
+    if (n <= cap) continue;
+    std::vector<Eigen::Vector3f> thinned;
+    thinned.reserve(cap);
+    for (size_t k = 0; k < cap; ++k) thinned.push_back(s.points[k * n / cap]);
+    s.points = std::move(thinned);
+  }
+  return samples;
+}
+
+// MaskRingContrast, sorting `ring` in place.
+double ContrastInPlace(const std::vector<float>& in, std::vector<float>* ring, double margin,
+                       int min_points) {
+  const auto min_n = static_cast<size_t>(min_points);
+  if (in.size() < min_n || ring->size() < min_n) return -1.0;
+  std::sort(ring->begin(), ring->end());
+  const auto m = static_cast<float>(margin);
+  size_t behind = 0;
+  for (float d : in) {
+    behind +=
+        static_cast<size_t>(ring->end() - std::upper_bound(ring->begin(), ring->end(), d + m));
+  }
+  return static_cast<double>(behind) /
+         (static_cast<double>(in.size()) * static_cast<double>(ring->size()));
+}
+
+// The contrast of one mask with its points turned by `turn` (camera_stated_from_turned).
+double ScoreTurn(const FloatCamera& camera, const ExtrinsicMaskSample& s,
+                 const Eigen::Matrix3f& turn, const ExtrinsicCheckOptions& options,
+                 std::vector<float>* in, std::vector<float>* ring) {
+  in->clear();
+  ring->clear();
+  const Eigen::Matrix3f turned_from_stated = turn.transpose();
+  for (const Eigen::Vector3f& p : s.points) {
+    const Eigen::Vector3f q = turned_from_stated * p;
+    int x = 0, y = 0;
+    if (!PixelOf(camera, q, &x, &y)) continue;
+    x -= s.area.x;
+    y -= s.area.y;
+    if (x < 0 || y < 0 || x >= s.area.width || y >= s.area.height) continue;
+    const uint8_t c = s.classes.at<uint8_t>(y, x);
+    if (c == kInMask) in->push_back(q.z());
+    if (c == kInRing) ring->push_back(q.z());
+  }
+  return ContrastInPlace(*in, ring, options.depth_margin_m, options.min_points);
+}
+
+}  // namespace
+
+absl::Status ExtrinsicCheckOptions::Validate() const {
+  if (every_n_frames < 1) return absl::InvalidArgumentError("every_n_frames must be >= 1");
+  if (max_masks < 1) return absl::InvalidArgumentError("max_masks must be >= 1");
+  if (!(final_step_deg > 0.0) || !(initial_step_deg >= final_step_deg) ||
+      !(max_angle_deg >= initial_step_deg) || max_angle_deg > 5.0) {
+    return absl::InvalidArgumentError(
+        "need 0 < final_step_deg <= initial_step_deg <= max_angle_deg <= 5");
+  }
+  if (ring_px < 1 || ring_px > 50) return absl::InvalidArgumentError("ring_px must be in [1, 50]");
+  if (min_mask_px < 1) return absl::InvalidArgumentError("min_mask_px must be >= 1");
+  if (min_points < 1) return absl::InvalidArgumentError("min_points must be >= 1");
+  if (max_points_per_mask < 2 * min_points) {
+    return absl::InvalidArgumentError("max_points_per_mask must be >= 2 x min_points");
+  }
+  if (!(depth_margin_m >= 0.0)) return absl::InvalidArgumentError("depth_margin_m must be >= 0");
+  if (!(profile_step_deg >= 0.0)) {
+    return absl::InvalidArgumentError("profile_step_deg must be >= 0");
+  }
+  if (!(warn_angle_deg > 0.0)) return absl::InvalidArgumentError("warn_angle_deg must be > 0");
+  if (!(min_z > 0.0)) return absl::InvalidArgumentError("min_z must be > 0");
+  if (min_masks < 1) return absl::InvalidArgumentError("min_masks must be >= 1");
+  return absl::OkStatus();
+}
+
+double MaskRingContrast(std::vector<float> mask_depths, std::vector<float> ring_depths,
+                        double margin, int min_points) {
+  return ContrastInPlace(mask_depths, &ring_depths, margin, min_points);
+}
+
+ExtrinsicCheck::ExtrinsicCheck(ExtrinsicCheckOptions options) : options_(std::move(options)) {}
+
+bool ExtrinsicCheck::Wants(int64_t frame_number) const {
+  return options_.enabled &&
+         frame_number % (static_cast<int64_t>(options_.every_n_frames) * stride_) == 0;
+}
+
+void ExtrinsicCheck::AddFrame(const geometry::CameraModel& camera, const CameraView& view,
+                              const ProjectedPoints& projected, const PointCloudView& points,
+                              const std::vector<segmentation::Instance>& instances) {
+  if (!camera_) camera_ = camera;
+  std::vector<ExtrinsicMaskSample> samples =
+      SampleMasks(camera, view, projected, points, instances, options_);
+  const FloatCamera fcam = ToFloat(camera);
+  std::vector<float> in, ring;
+  bool kept = false;
+  for (ExtrinsicMaskSample& s : samples) {
+    if (ScoreTurn(fcam, s, Eigen::Matrix3f::Identity(), options_, &in, &ring) < 0.0) continue;
+    s.frame = frames_;
+    masks_.push_back(std::move(s));
+    kept = true;
+  }
+  if (kept) ++frames_;
+  if (static_cast<int>(masks_.size()) > options_.max_masks) Thin();
+}
+
+// Drops every other kept frame and doubles the stride, so the kept frames span the session.
+void ExtrinsicCheck::Thin() {
+  std::vector<ExtrinsicMaskSample> kept;
+  for (ExtrinsicMaskSample& s : masks_) {
+    if (s.frame % 2 != 0) continue;
+    s.frame /= 2;
+    kept.push_back(std::move(s));
+  }
+  masks_ = std::move(kept);
+  frames_ = (frames_ + 1) / 2;
+  stride_ *= 2;
+}
+
+double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg,
+                             std::vector<double>* per_frame) const {
+  if (masks_.empty() || !camera_) return 0.0;
+  const Eigen::Vector3d w = turn_deg * kDegToRad;
+  Eigen::Matrix3f turn = Eigen::Matrix3f::Identity();
+  if (w.norm() > 0.0) turn = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix().cast<float>();
+  const FloatCamera fcam = ToFloat(*camera_);
+  std::vector<float> in, ring;
+  std::vector<double> sum(frames_, 0.0);
+  std::vector<int> count(frames_, 0);
+  double total = 0.0;
+  for (const ExtrinsicMaskSample& s : masks_) {
+    const double v = std::max(0.0, ScoreTurn(fcam, s, turn, options_, &in, &ring));
+    total += v;
+    sum[s.frame] += v;
+    ++count[s.frame];
+  }
+  if (per_frame) {
+    per_frame->assign(frames_, -1.0);
+    for (int f = 0; f < frames_; ++f) {
+      if (count[f] > 0) (*per_frame)[f] = sum[f] / count[f];
+    }
+  }
+  return total / static_cast<double>(masks_.size());
+}
+
+ExtrinsicCheckResult ExtrinsicCheck::Result() const {
+  ExtrinsicCheckResult r;
+  r.frames = frames_;
+  r.masks = static_cast<int>(masks_.size());
+  for (const ExtrinsicMaskSample& m : masks_) r.points += static_cast<int64_t>(m.points.size());
+  if (masks_.empty()) return r;
+  std::vector<double> stated_frames;
+  r.score_stated = Score(Eigen::Vector3d::Zero(), &stated_frames);
+  ++r.evaluations;
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_score = r.score_stated;
+  for (double step = options_.initial_step_deg; step >= options_.final_step_deg * 0.999;
+       step /= 2.0) {
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (int axis = 0; axis < 3; ++axis) {
+        for (double sign : {1.0, -1.0}) {
+          Eigen::Vector3d t = best;
+          t[axis] =
+              std::clamp(t[axis] + sign * step, -options_.max_angle_deg, options_.max_angle_deg);
+          if (t == best) continue;
+          const double v = Score(t);
+          ++r.evaluations;
+          if (v > best_score) {
+            best_score = v;
+            best = t;
+            moved = true;
+          }
+        }
+      }
+    }
+  }
+  r.best_turn_deg = best;
+  r.score_best = best_score;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(best[axis]) >= options_.max_angle_deg) r.at_search_limit = true;
+  }
+  std::vector<double> best_frames;
+  Score(best, &best_frames);
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int f = 0; f < frames_; ++f) {
+    if (stated_frames[f] < 0.0) continue;
+    const double d = best_frames[f] - stated_frames[f];
+    sum += d;
+    sum2 += d * d;
+    ++n;
+  }
+  if (n >= 2) {
+    const double mu = sum / n;
+    const double var = std::max(0.0, (sum2 - n * mu * mu) / (n - 1.0));
+    r.z = var > 0.0 ? mu / std::sqrt(var / n) : (mu > 0.0 ? 1e9 : 0.0);
+  }
+  if (options_.profile_step_deg > 0.0) {
+    const int n = static_cast<int>(std::floor(options_.max_angle_deg / options_.profile_step_deg));
+    r.profile.resize(3);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int k = -n; k <= n; ++k) {
+        Eigen::Vector3d t = Eigen::Vector3d::Zero();
+        t[axis] = k * options_.profile_step_deg;
+        r.profile[axis].emplace_back(t[axis], Score(t));
+      }
+    }
+  }
+  r.checked = r.masks >= options_.min_masks;
+  r.inconsistent =
+      r.checked && r.best_turn_deg.norm() >= options_.warn_angle_deg && r.z >= options_.min_z;
+  return r;
+}
+
+std::string ExtrinsicCheckResult::BriefReport() const {
+  if (masks == 0) return "no masks scored";
+  std::string s = absl::StrFormat(
+      "%d masks in %d frames (%d points): best camera turn (%+.2f, %+.2f, %+.2f) deg about x, y, z "
+      "(%.2f deg%s), mask-ring contrast %.3f stated, %.3f turned, %.1f s.e., %d evaluations",
+      masks, frames, points, best_turn_deg.x(), best_turn_deg.y(), best_turn_deg.z(),
+      best_turn_deg.norm(), at_search_limit ? ", at the search's limit" : "", score_stated,
+      score_best, z, evaluations);
+  if (!checked) absl::StrAppend(&s, "; too few masks to judge");
+  if (inconsistent) absl::StrAppend(&s, "; INCONSISTENT");
+  return s;
+}
+
+}  // namespace orchard::fusion

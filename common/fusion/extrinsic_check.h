@@ -1,0 +1,119 @@
+#pragma once
+
+// A check of the LiDAR-camera extrinsic rotation from the session's own data (ours): at the
+// right rotation a fruit mask's LiDAR points lie in front of the points in a ring around the
+// mask. Every n-th frame's usable masks are kept with their nearby points; at the end the
+// points are re-projected with the camera turned by small angles, and each turn is scored by
+// the mask-ring depth contrast: the share of (mask point, ring point) pairs whose ring point is
+// more than a margin farther. A mask pushed off its fruit scores low whether it lands on a flat
+// surface (no contrast) or next to the fruit (the fruit in the ring), so the score peaks at the
+// rotation that puts the masks on their fruit. Memory: the kept masks with their points (12 bytes
+// each; 1000-1500 a mask in the simulator's row sessions, about 15 KB a mask), at most max_masks.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "fusion/observation.h"
+#include "fusion/point_cloud.h"
+#include "fusion/projection.h"
+#include "geometry/camera_model.h"
+#include "segmentation/instance.h"
+
+namespace orchard::fusion {
+
+struct ExtrinsicCheckOptions {
+  bool enabled = true;
+  int every_n_frames = 2;         // frames scored: every n-th one handed to AddFrame
+  int max_masks = 2000;           // masks kept; past it every other kept frame is dropped
+  double max_angle_deg = 1.0;     // the search's bound on each axis of the turn
+  double initial_step_deg = 0.4;  // coordinate search: steps halved down to final_step_deg
+  double final_step_deg = 0.05;
+  int ring_px = 3;                 // width of the ring around each mask
+  int min_mask_px = 40;            // smaller masks are not scored
+  int min_points = 4;              // in the mask and in its ring, at the stated rotation
+  int max_points_per_mask = 2000;  // the nearby points of a mask, thinned to at most this many
+  double depth_margin_m = 0.02;    // a ring point counts as behind the mask point when farther
+  // Diagnostics (0: off): Result() also scores turns about each axis alone, in these steps up
+  // to +-max_angle_deg (ExtrinsicCheckResult::profile).
+  double profile_step_deg = 0.0;
+
+  // The warning: the best turn is at least warn_angle_deg and better than the stated rotation
+  // by at least min_z standard errors of the per-frame gain, on at least min_masks masks.
+  double warn_angle_deg = 0.3;
+  double min_z = 4.0;
+  int min_masks = 200;
+
+  absl::Status Validate() const;
+};
+
+struct ExtrinsicCheckResult {
+  int frames = 0;  // frames with at least one kept mask
+  int masks = 0;
+  int64_t points = 0;    // LiDAR points kept with the masks
+  bool checked = false;  // enough masks to judge
+  // The turn of the camera (rotation vector, camera axes x right, y down, z forward, degrees)
+  // that fits best: the stated map_from_camera times this rotation.
+  Eigen::Vector3d best_turn_deg = Eigen::Vector3d::Zero();
+  bool at_search_limit = false;  // some axis at +-max_angle_deg: the error may be larger
+  double score_stated = 0.0;     // mean mask-ring contrast at the stated rotation
+  double score_best = 0.0;       // at the best turn
+  double z = 0.0;  // the best turn's gain over the stated rotation, in standard errors
+  int evaluations = 0;
+  bool inconsistent = false;
+  // With profile_step_deg: per axis, (turn about that axis alone in degrees, contrast).
+  std::vector<std::vector<std::pair<double, double>>> profile;
+
+  std::string BriefReport() const;
+};
+
+// One kept mask: its class bitmap over the box padded by the ring and the search's largest
+// shift, and the LiDAR points that project there, in the stated camera frame.
+struct ExtrinsicMaskSample {
+  int frame = 0;    // index among the kept frames
+  cv::Rect area;    // image pixels covered by `classes`
+  cv::Mat classes;  // CV_8UC1: 1 in the mask, 2 in its ring (outside every mask), 0 else
+  std::vector<Eigen::Vector3f> points;
+};
+
+class ExtrinsicCheck {
+ public:
+  explicit ExtrinsicCheck(ExtrinsicCheckOptions options = {});
+
+  // True when the frame with this number (0, 1, ... over the frames handed over) is scored.
+  bool Wants(int64_t frame_number) const;
+
+  // Keeps the frame's usable masks with their nearby points. `projected` is `points` projected
+  // with view.map_from_camera^-1 (ProjectPoints).
+  void AddFrame(const geometry::CameraModel& camera, const CameraView& view,
+                const ProjectedPoints& projected, const PointCloudView& points,
+                const std::vector<segmentation::Instance>& instances);
+
+  // Searches the turn (coordinate search with halving steps from the stated rotation).
+  ExtrinsicCheckResult Result() const;
+
+  // The mean contrast of the kept masks with the camera turned by `turn_deg`, and per kept
+  // frame (-1 where none of its masks could be scored).
+  double Score(const Eigen::Vector3d& turn_deg, std::vector<double>* per_frame = nullptr) const;
+
+  const std::vector<ExtrinsicMaskSample>& masks() const { return masks_; }
+
+ private:
+  void Thin();
+
+  ExtrinsicCheckOptions options_;
+  std::optional<geometry::CameraModel> camera_;
+  int stride_ = 1;  // multiples of every_n_frames kept (doubles when max_masks is reached)
+  int frames_ = 0;  // kept frames
+  std::vector<ExtrinsicMaskSample> masks_;
+};
+// The mask-ring contrast of one mask: the share of (mask, ring) depth pairs whose ring depth
+// exceeds the mask depth by more than `margin`; -1 when either set has fewer than min_points.
+double MaskRingContrast(std::vector<float> mask_depths, std::vector<float> ring_depths,
+                        double margin, int min_points);
+
+}  // namespace orchard::fusion
