@@ -77,6 +77,7 @@ std::vector<ExtrinsicMaskSample> SampleMasks(const geometry::CameraModel& camera
     if ((area & image) != area) continue;  // at the image border: a turn would cut the ring
     ExtrinsicMaskSample s;
     s.area = area;
+    s.area_px = in.area_px;
     s.classes = cv::Mat(area.size(), CV_8UC1, cv::Scalar(0));
     const cv::Rect inner(pad, pad, in.box.width, in.box.height);
     in.mask.copyTo(s.classes(inner));
@@ -179,6 +180,10 @@ double ScoreTurn(const FloatCamera& camera, const ExtrinsicMaskSample& s,
 absl::Status ExtrinsicCheckOptions::Validate() const {
   if (every_n_frames < 1) return absl::InvalidArgumentError("every_n_frames must be >= 1");
   if (max_masks < 1) return absl::InvalidArgumentError("max_masks must be >= 1");
+  if (block_frames < 1) return absl::InvalidArgumentError("block_frames must be >= 1");
+  if (!(min_area_quantile >= 0.0 && min_area_quantile < 1.0)) {
+    return absl::InvalidArgumentError("min_area_quantile must be in [0, 1)");
+  }
   if (!(final_step_deg > 0.0) || !(initial_step_deg >= final_step_deg) ||
       !(max_angle_deg >= initial_step_deg) || max_angle_deg > 5.0) {
     return absl::InvalidArgumentError(
@@ -245,39 +250,60 @@ void ExtrinsicCheck::Thin() {
 }
 
 double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg,
-                             std::vector<double>* per_frame) const {
+                             std::vector<double>* per_block) const {
   if (masks_.empty() || !camera_) return 0.0;
   const Eigen::Vector3d w = turn_deg * kDegToRad;
   Eigen::Matrix3f turn = Eigen::Matrix3f::Identity();
   if (w.norm() > 0.0) turn = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix().cast<float>();
   const FloatCamera fcam = ToFloat(*camera_);
   std::vector<float> in, ring;
-  std::vector<double> sum(frames_, 0.0);
-  std::vector<int> count(frames_, 0);
+  const int blocks = (frames_ + options_.block_frames - 1) / options_.block_frames;
+  std::vector<double> sum(blocks, 0.0);
+  std::vector<int> count(blocks, 0);
   double total = 0.0;
+  int scored = 0;
+  const int min_area = MinScoredArea();
   for (const ExtrinsicMaskSample& s : masks_) {
+    if (s.area_px < min_area) continue;
+    ++scored;
     const double v = std::max(0.0, ScoreTurn(fcam, s, turn, options_, &in, &ring));
     total += v;
-    sum[s.frame] += v;
-    ++count[s.frame];
+    sum[s.frame / options_.block_frames] += v;
+    ++count[s.frame / options_.block_frames];
   }
-  if (per_frame) {
-    per_frame->assign(frames_, -1.0);
-    for (int f = 0; f < frames_; ++f) {
-      if (count[f] > 0) (*per_frame)[f] = sum[f] / count[f];
+  if (per_block) {
+    per_block->assign(blocks, -1.0);
+    for (int b = 0; b < blocks; ++b) {
+      if (count[b] > 0) (*per_block)[b] = sum[b] / count[b];
     }
   }
-  return total / static_cast<double>(masks_.size());
+  return scored > 0 ? total / scored : 0.0;
+}
+
+int ExtrinsicCheck::MinScoredArea() const {
+  if (masks_.empty() || options_.min_area_quantile <= 0.0) return 0;
+  std::vector<int> areas;
+  areas.reserve(masks_.size());
+  for (const ExtrinsicMaskSample& s : masks_) areas.push_back(s.area_px);
+  const size_t k = std::min(
+      areas.size() - 1, static_cast<size_t>(std::floor(options_.min_area_quantile * areas.size())));
+  std::nth_element(areas.begin(), areas.begin() + k, areas.end());
+  return areas[k];
 }
 
 ExtrinsicCheckResult ExtrinsicCheck::Result() const {
   ExtrinsicCheckResult r;
   r.frames = frames_;
-  r.masks = static_cast<int>(masks_.size());
-  for (const ExtrinsicMaskSample& m : masks_) r.points += static_cast<int64_t>(m.points.size());
+  r.masks_kept = static_cast<int>(masks_.size());
+  const int min_area = MinScoredArea();
+  for (const ExtrinsicMaskSample& m : masks_) {
+    if (m.area_px < min_area) continue;
+    ++r.masks;
+    r.points += static_cast<int64_t>(m.points.size());
+  }
   if (masks_.empty()) return r;
-  std::vector<double> stated_frames;
-  r.score_stated = Score(Eigen::Vector3d::Zero(), &stated_frames);
+  std::vector<double> stated_blocks;
+  r.score_stated = Score(Eigen::Vector3d::Zero(), &stated_blocks);
   ++r.evaluations;
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   double best_score = r.score_stated;
@@ -307,13 +333,13 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
   for (int axis = 0; axis < 3; ++axis) {
     if (std::abs(best[axis]) >= options_.max_angle_deg) r.at_search_limit = true;
   }
-  std::vector<double> best_frames;
-  Score(best, &best_frames);
+  std::vector<double> best_blocks;
+  Score(best, &best_blocks);
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
-  for (int f = 0; f < frames_; ++f) {
-    if (stated_frames[f] < 0.0) continue;
-    const double d = best_frames[f] - stated_frames[f];
+  for (size_t b = 0; b < best_blocks.size(); ++b) {
+    if (stated_blocks[b] < 0.0) continue;
+    const double d = best_blocks[b] - stated_blocks[b];
     sum += d;
     sum2 += d * d;
     ++n;
@@ -343,9 +369,10 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
 std::string ExtrinsicCheckResult::BriefReport() const {
   if (masks == 0) return "no masks scored";
   std::string s = absl::StrFormat(
-      "%d masks in %d frames (%d points): best camera turn (%+.2f, %+.2f, %+.2f) deg about x, y, z "
+      "%d masks scored of %d kept in %d frames (%d points): best camera turn (%+.2f, %+.2f, %+.2f) "
+      "deg about x, y, z "
       "(%.2f deg%s), mask-ring contrast %.3f stated, %.3f turned, %.1f s.e., %d evaluations",
-      masks, frames, points, best_turn_deg.x(), best_turn_deg.y(), best_turn_deg.z(),
+      masks, masks_kept, frames, points, best_turn_deg.x(), best_turn_deg.y(), best_turn_deg.z(),
       best_turn_deg.norm(), at_search_limit ? ", at the search's limit" : "", score_stated,
       score_best, z, evaluations);
   if (!checked) absl::StrAppend(&s, "; too few masks to judge");

@@ -33,8 +33,12 @@ struct ExtrinsicCheckOptions {
   double max_angle_deg = 1.0;     // the search's bound on each axis of the turn
   double initial_step_deg = 0.4;  // coordinate search: steps halved down to final_step_deg
   double final_step_deg = 0.05;
-  int ring_px = 3;                 // width of the ring around each mask
-  int min_mask_px = 40;            // smaller masks are not scored
+  int ring_px = 3;       // width of the ring around each mask
+  int min_mask_px = 40;  // smaller masks are not kept
+  // Of the kept masks only those at least as large as this quantile of their areas are scored:
+  // the small masks of a session are mostly slivers of fruit behind leaves, with occluders in
+  // their rings.
+  double min_area_quantile = 0.5;
   int min_points = 4;              // in the mask and in its ring, at the stated rotation
   int max_points_per_mask = 2000;  // the nearby points of a mask, thinned to at most this many
   double depth_margin_m = 0.02;    // a ring point counts as behind the mask point when farther
@@ -43,18 +47,22 @@ struct ExtrinsicCheckOptions {
   double profile_step_deg = 0.0;
 
   // The warning: the best turn is at least warn_angle_deg and better than the stated rotation
-  // by at least min_z standard errors of the per-frame gain, on at least min_masks masks.
+  // by at least min_z standard errors of its gain, on at least min_masks masks. The gain is
+  // taken over blocks of block_frames consecutive kept frames, since neighbouring frames see
+  // the same fruit.
   double warn_angle_deg = 0.3;
   double min_z = 4.0;
   int min_masks = 200;
+  int block_frames = 5;
 
   absl::Status Validate() const;
 };
 
 struct ExtrinsicCheckResult {
   int frames = 0;  // frames with at least one kept mask
-  int masks = 0;
-  int64_t points = 0;    // LiDAR points kept with the masks
+  int masks_kept = 0;
+  int masks = 0;         // scored (min_area_quantile)
+  int64_t points = 0;    // LiDAR points with the scored masks
   bool checked = false;  // enough masks to judge
   // The turn of the camera (rotation vector, camera axes x right, y down, z forward, degrees)
   // that fits best: the stated map_from_camera times this rotation.
@@ -62,7 +70,7 @@ struct ExtrinsicCheckResult {
   bool at_search_limit = false;  // some axis at +-max_angle_deg: the error may be larger
   double score_stated = 0.0;     // mean mask-ring contrast at the stated rotation
   double score_best = 0.0;       // at the best turn
-  double z = 0.0;  // the best turn's gain over the stated rotation, in standard errors
+  double z = 0.0;  // the best turn's gain over the stated rotation, in standard errors (blocks)
   int evaluations = 0;
   bool inconsistent = false;
   // With profile_step_deg: per axis, (turn about that axis alone in degrees, contrast).
@@ -75,6 +83,7 @@ struct ExtrinsicCheckResult {
 // shift, and the LiDAR points that project there, in the stated camera frame.
 struct ExtrinsicMaskSample {
   int frame = 0;    // index among the kept frames
+  int area_px = 0;  // of the mask
   cv::Rect area;    // image pixels covered by `classes`
   cv::Mat classes;  // CV_8UC1: 1 in the mask, 2 in its ring (outside every mask), 0 else
   std::vector<Eigen::Vector3f> points;
@@ -96,14 +105,15 @@ class ExtrinsicCheck {
   // Searches the turn (coordinate search with halving steps from the stated rotation).
   ExtrinsicCheckResult Result() const;
 
-  // The mean contrast of the kept masks with the camera turned by `turn_deg`, and per kept
-  // frame (-1 where none of its masks could be scored).
-  double Score(const Eigen::Vector3d& turn_deg, std::vector<double>* per_frame = nullptr) const;
+  // The mean contrast of the kept masks with the camera turned by `turn_deg`, and per block of
+  // block_frames kept frames (-1 where a block has no mask).
+  double Score(const Eigen::Vector3d& turn_deg, std::vector<double>* per_block = nullptr) const;
 
   const std::vector<ExtrinsicMaskSample>& masks() const { return masks_; }
 
  private:
   void Thin();
+  int MinScoredArea() const;
 
   ExtrinsicCheckOptions options_;
   std::optional<geometry::CameraModel> camera_;

@@ -1,6 +1,7 @@
 // Copyright 2024 Orchard4D authors.
 //
-// The LiDAR-camera extrinsic check (fusion/extrinsic_check.h) on a session bag with masks:
+// The LiDAR-camera extrinsic check (fusion/extrinsic_check.h) on a session bag (masks from the
+// bag unless --opt segmentation.backend=... says otherwise):
 // streams the bag through the session localizer (as the job does, rig from the bag) and prints
 // the check's report and time; with --profile the mask-ring contrast of turns about each camera
 // axis alone, in steps of STEP_DEG.
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
   orchard::jobs::LocalizeSink sink(localizer->get(), std::nullopt,
                                    [](double) { return absl::OkStatus(); });
   orchard::bag::StreamOptions stream;
-  stream.require_masks = true;
+  stream.require_masks = options.segmentation.backend == "masks";
   orchard::bag::StreamStats stats;
   const auto t0 = std::chrono::steady_clock::now();
   absl::Status s =

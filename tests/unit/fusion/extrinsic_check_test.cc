@@ -102,9 +102,17 @@ Scene MakeScene(const geometry::CameraModel& camera, std::mt19937& rng) {
   return scene;
 }
 
+// Independent scenes: each frame its own block.
+ExtrinsicCheckOptions SceneOptions() {
+  ExtrinsicCheckOptions o;
+  o.block_frames = 1;
+  o.min_masks = 100;
+  return o;
+}
+
 // Runs the check on `frames` scenes with the camera's stated pose = true pose x `error`.
 ExtrinsicCheckResult Check(const Eigen::Matrix3d& error, int frames,
-                           const ExtrinsicCheckOptions& options = {}) {
+                           const ExtrinsicCheckOptions& options = SceneOptions()) {
   const geometry::CameraModel camera = testing::DistortedCamera();
   std::mt19937 rng(7);
   ExtrinsicCheck check(options);
@@ -132,7 +140,8 @@ TEST(MaskRingContrastTest, CountsRingPointsBehindEachMaskPoint) {
 TEST(ExtrinsicCheckTest, ExactRotationPeaksAtTheStatedPose) {
   const ExtrinsicCheckResult r = Check(Eigen::Matrix3d::Identity(), 10);
   EXPECT_EQ(r.frames, 10);
-  EXPECT_GE(r.masks, 200);
+  EXPECT_GE(r.masks_kept, 200);
+  EXPECT_GE(r.masks, 100);  // the larger half
   EXPECT_TRUE(r.checked);
   EXPECT_FALSE(r.inconsistent) << r.BriefReport();
   EXPECT_LT(r.best_turn_deg.norm(), 0.1) << r.BriefReport();
@@ -213,9 +222,9 @@ TEST(ExtrinsicCheckTest, ScoreFallsAsTheCameraTurnsOffTheFruit) {
     EXPECT_LT(v, previous) << a;
     previous = v;
   }
-  std::vector<double> per_frame;
-  check.Score(Eigen::Vector3d::Zero(), &per_frame);
-  EXPECT_EQ(per_frame.size(), 4u);
+  std::vector<double> per_block;
+  check.Score(Eigen::Vector3d::Zero(), &per_block);
+  EXPECT_EQ(per_block.size(), 1u);  // 4 frames, blocks of 5
 }
 
 TEST(ExtrinsicCheckOptionsTest, ValidateRejectsBadValues) {
@@ -231,6 +240,12 @@ TEST(ExtrinsicCheckOptionsTest, ValidateRejectsBadValues) {
   EXPECT_FALSE(o.Validate().ok());
   o = {};
   o.ring_px = 0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.min_area_quantile = 1.0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.block_frames = 0;
   EXPECT_FALSE(o.Validate().ok());
   o = {};
   o.max_points_per_mask = 3;

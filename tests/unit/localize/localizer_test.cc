@@ -98,7 +98,7 @@ bool WarnsOfExtrinsic(const LocalizeSummary& s) {
 TEST(SessionLocalizerTest, ExtrinsicCheckWarnsOfARotatedCameraOnly) {
   const absl::StatusOr<LocalizeResult> exact = RunWithExtrinsicError(0.0);
   ASSERT_TRUE(exact.ok()) << exact.status();
-  EXPECT_NE(exact->summary.extrinsic_check.find("masks in"), std::string::npos)
+  EXPECT_NE(exact->summary.extrinsic_check.find("masks scored"), std::string::npos)
       << exact->summary.extrinsic_check;
   EXPECT_FALSE(WarnsOfExtrinsic(exact->summary)) << exact->summary.extrinsic_check;
   EXPECT_GT(exact->summary.stage_seconds.count("stream.extrinsic_check"), 0u);
