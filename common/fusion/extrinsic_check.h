@@ -28,6 +28,9 @@ namespace orchard::fusion {
 
 struct ExtrinsicCheckOptions {
   bool enabled = true;
+  // When the check warns, the job localizes the session again with the camera turned by the
+  // best turn (LocalizeOptions::rig); the job takes twice as long then.
+  bool correct = true;
   int every_n_frames = 2;         // frames scored: every n-th one handed to AddFrame
   int max_masks = 2000;           // masks kept; past it every other kept frame is dropped
   double max_angle_deg = 1.0;     // the search's bound on each axis of the turn

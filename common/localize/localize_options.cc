@@ -1,5 +1,7 @@
 #include "localize/localize_options.h"
 
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "common/base/status_macros.h"
 
@@ -62,6 +64,11 @@ absl::Status LocalizeOptions::Validate() const {
   ORCHARD_RETURN_IF_ERROR(Prefixed("trees", trees.Validate()));
   ORCHARD_RETURN_IF_ERROR(georeference.Validate());
   ORCHARD_RETURN_IF_ERROR(Prefixed("pipeline", pipeline.Validate()));
+  for (double t : {rig.camera_turn_x_deg, rig.camera_turn_y_deg, rig.camera_turn_z_deg}) {
+    if (!(std::abs(t) <= 5.0)) {
+      return absl::InvalidArgumentError("rig: camera_turn_*_deg must be within +-5");
+    }
+  }
   if (!(small_fruit.max_session_diameter_m >= 0.0) || small_fruit.min_total_frames < 0 ||
       small_fruit.min_visible_frames < 0) {
     return absl::InvalidArgumentError(

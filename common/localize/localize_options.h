@@ -122,7 +122,10 @@ struct LocalizeOptions {
   }();
   fusion::FusionOptions fusion;
   // (ours) A check of the stated LiDAR-camera rotation against the session's masks
-  // (fusion/extrinsic_check.h): it warns, it never changes the result.
+  // (fusion/extrinsic_check.h). When it warns, the job localizes the session again with the
+  // turn it found (`correct`, and `rig` below): row 505 with a 0.5 deg error +20.5 / +8.6 / -1.2
+  // / +6.1 % -> +2.3 / +1.5 / -2.5 / +6.7 % (exact extrinsic +2.7 / 0.0 / -2.5 / +4.8 %). No
+  // exact session of 31 warned (BENCHMARK.md).
   fusion::ExtrinsicCheckOptions extrinsic_check;
   tracking::TrackerOptions tracking;
   // The count rule: (ours) more than 2 consecutive frames at the simulator's 5 Hz camera, where
@@ -241,6 +244,14 @@ struct LocalizeOptions {
   // (ours) The session's map frame on the earth, from its GPS fixes: places lat/lon tree layouts.
   geometry::GeoreferenceOptions georeference;
   PipelineOptions pipeline;
+  // A turn of the camera on top of the rig's stated extrinsic (degrees about the camera's x
+  // right, y down, z forward axes): the correction an extrinsic check found (ExtrinsicCheck's
+  // best turn), or one set by hand.
+  struct RigAdjustment {
+    double camera_turn_x_deg = 0.0;
+    double camera_turn_y_deg = 0.0;
+    double camera_turn_z_deg = 0.0;
+  } rig;
 
   absl::Status Validate() const;
   // `sphere_merge` with the automatic shared-frame gate resolved for `segmentation.backend`.

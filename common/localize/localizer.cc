@@ -55,6 +55,13 @@ class SessionLocalizer::Impl {
   absl::Status SetRig(const RigState& rig) {
     ORCHARD_RETURN_IF_ERROR(rig.camera.Validate());
     rig_ = rig;
+    const Eigen::Vector3d turn(options_.rig.camera_turn_x_deg, options_.rig.camera_turn_y_deg,
+                               options_.rig.camera_turn_z_deg);
+    if (turn.norm() > 0.0) {
+      rig_->body_from_camera.linear() =
+          rig_->body_from_camera.linear() *
+          Eigen::AngleAxisd(turn.norm() * M_PI / 180.0, turn.normalized()).matrix();
+    }
     return absl::OkStatus();
   }
   bool HasRig() const { return rig_.has_value(); }

@@ -255,42 +255,82 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   ORCHARD_ASSIGN_OR_RETURN(localize::TreeLayout layout,
                            LoadLayout(*ctx.store(), session, &warnings));
 
-  ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("stream", 0.05, "decoding, segmenting, fusing, tracking"));
-  ORCHARD_ASSIGN_OR_RETURN(std::unique_ptr<localize::SessionLocalizer> localizer,
-                           localize::SessionLocalizer::Create(options, std::move(layout)));
+  // One pass over the session's bags: stream, then the localizer's finishing stages. A second
+  // pass (the extrinsic check's correction) prefixes its stages with "corrected.".
+  struct Pass {
+    localize::LocalizeResult located;
+    bag::StreamStats stats;
+    std::vector<std::string> sink_warnings;
+    std::string rig_source;
+  };
   const double start = bags.front().summary.start_time_ns * 1e-9;
-  int64_t frames = 0;
-  auto on_frame = [&](double stamp) -> absl::Status {
-    if (++frames % 25 != 0) return absl::OkStatus();
-    ORCHARD_RETURN_IF_ERROR(ctx.CheckPoint());
-    const double done = duration > 0 ? std::clamp((stamp - start) / duration, 0.0, 1.0) : 0.0;
-    ctx.Progress(0.05 + 0.75 * done,
-                 absl::StrFormat("%d frames, %.0f of %.0f s", frames, stamp - start, duration));
-    return absl::OkStatus();
-  };
-  LocalizeSink sink(localizer.get(), config.calibration, on_frame);
-  bag::StreamOptions stream_options;
-  stream_options.require_masks = options.segmentation.backend == "masks";
-  if (config.calibration)
-    stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
-  bag::StreamStats stats;
-  // Decoding on this thread, the pipeline on the sink's: the two overlap.
-  AsyncSink async(&sink, 32);
-  absl::Status streamed = bag::StreamSession(paths, profile, stream_options, async, &stats);
-  absl::Status consumed = async.Close();
-  if (streamed.ok()) streamed = consumed;
-  if (streamed.ok()) streamed = sink.Flush();
-  if (!streamed.ok()) {
-    std::string msg(streamed.message());
-    for (size_t i = 0; i < bags.size(); ++i) {
-      msg = absl::StrReplaceAll(msg, {{paths[i], bags[i].record.file_name}});
+  auto run_pass = [&](const localize::LocalizeOptions& pass_options, localize::TreeLayout layout,
+                      const std::string& prefix) -> absl::StatusOr<Pass> {
+    ORCHARD_RETURN_IF_ERROR(
+        ctx.BeginStage(prefix + "stream", 0.05, "decoding, segmenting, fusing, tracking"));
+    ORCHARD_ASSIGN_OR_RETURN(std::unique_ptr<localize::SessionLocalizer> localizer,
+                             localize::SessionLocalizer::Create(pass_options, std::move(layout)));
+    int64_t frames = 0;
+    auto on_frame = [&](double stamp) -> absl::Status {
+      if (++frames % 25 != 0) return absl::OkStatus();
+      ORCHARD_RETURN_IF_ERROR(ctx.CheckPoint());
+      const double done = duration > 0 ? std::clamp((stamp - start) / duration, 0.0, 1.0) : 0.0;
+      ctx.Progress(0.05 + 0.75 * done, absl::StrFormat("%s%d frames, %.0f of %.0f s", prefix,
+                                                       frames, stamp - start, duration));
+      return absl::OkStatus();
+    };
+    LocalizeSink sink(localizer.get(), config.calibration, on_frame);
+    bag::StreamOptions stream_options;
+    stream_options.require_masks = pass_options.segmentation.backend == "masks";
+    if (config.calibration)
+      stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
+    Pass pass;
+    // Decoding on this thread, the pipeline on the sink's: the two overlap.
+    AsyncSink async(&sink, 32);
+    absl::Status streamed = bag::StreamSession(paths, profile, stream_options, async, &pass.stats);
+    absl::Status consumed = async.Close();
+    if (streamed.ok()) streamed = consumed;
+    if (streamed.ok()) streamed = sink.Flush();
+    if (!streamed.ok()) {
+      std::string msg(streamed.message());
+      for (size_t i = 0; i < bags.size(); ++i) {
+        msg = absl::StrReplaceAll(msg, {{paths[i], bags[i].record.file_name}});
+      }
+      return absl::Status(streamed.code(), msg);
     }
-    return absl::Status(streamed.code(), msg);
-  }
-  auto on_stage = [&](const std::string& stage, double fraction) {
-    return ctx.BeginStage(stage, 0.8 + 0.15 * fraction, stage);
+    auto on_stage = [&](const std::string& stage, double fraction) {
+      return ctx.BeginStage(prefix + stage, 0.8 + 0.15 * fraction, prefix + stage);
+    };
+    ORCHARD_ASSIGN_OR_RETURN(pass.located, localizer->Finish(on_stage));
+    pass.sink_warnings = sink.warnings();
+    pass.rig_source = sink.rig_source();
+    return pass;
   };
-  ORCHARD_ASSIGN_OR_RETURN(localize::LocalizeResult located, localizer->Finish(on_stage));
+  ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(options, layout, ""));
+  const std::optional<fusion::ExtrinsicCheckResult>& check = pass.located.extrinsic_check;
+  if (options.extrinsic_check.correct && check && check->inconsistent) {
+    localize::LocalizeOptions corrected = options;
+    corrected.rig.camera_turn_x_deg += check->best_turn_deg.x();
+    corrected.rig.camera_turn_y_deg += check->best_turn_deg.y();
+    corrected.rig.camera_turn_z_deg += check->best_turn_deg.z();
+    corrected.extrinsic_check.correct = false;
+    spdlog::info(
+        "job J{} session S{}: localizing again with the camera turned by ({:+.2f}, "
+        "{:+.2f}, {:+.2f}) deg",
+        ctx.job().id, session_id, check->best_turn_deg.x(), check->best_turn_deg.y(),
+        check->best_turn_deg.z());
+    const std::string first_report = pass.located.summary.extrinsic_check;
+    ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected."));
+    warnings.push_back(absl::StrFormat(
+        "the session was localized again with the camera turned by (%+.2f, %+.2f, %+.2f) deg "
+        "about its x, y, z axes (extrinsic_check.correct; parameters rig.camera_turn_*_deg); "
+        "the first pass's check: %s",
+        corrected.rig.camera_turn_x_deg, corrected.rig.camera_turn_y_deg,
+        corrected.rig.camera_turn_z_deg, first_report));
+    options = corrected;
+  }
+  localize::LocalizeResult& located = pass.located;
+  const bag::StreamStats& stats = pass.stats;
 
   ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("store", 0.95, "storing the result"));
   store::LocalizeResult result = ToStoreResult(located);
@@ -311,14 +351,14 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   }
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [stage, seconds] : result.stage_seconds) stages[stage] = seconds;
-  for (const std::string& w : sink.warnings()) warnings.push_back(w);
+  for (const std::string& w : pass.sink_warnings) warnings.push_back(w);
   nlohmann::json summary = {{"bags", bags_json},
                             {"duration_s", duration},
                             {"fruit_count", result.fruits.size()},
                             {"tree_count", located.trees.size()},
                             {"pipeline", "localize"},
                             {"segmentation", options.segmentation.backend},
-                            {"rig", sink.rig_source()},
+                            {"rig", pass.rig_source},
                             {"localization", SummaryJson(located.summary)},
                             {"georeference", GeoreferenceJson(located)},
                             {"stream", StreamJson(stats)},

@@ -31,10 +31,12 @@ class SimulatorBagTest : public ServerTest {
   }
 
   // Uploads a simulated session's bags to `orchard` and returns its job's result.
-  json UploadSession(const std::string& sim_dir, const json& session, const std::string& orchard) {
+  json UploadSession(const std::string& sim_dir, const json& session, const std::string& orchard,
+                     const std::vector<std::string>& params = {}) {
     std::vector<std::string> args = {"--json", "upload"};
     for (const json& bag : session["bags"]) args.push_back(sim_dir + "/" + bag.get<std::string>());
     args.insert(args.end(), {"--orchard", orchard, "--date", session["date"], "--wait"});
+    for (const std::string& p : params) args.insert(args.end(), {"--param", p});
     const CliResult up = RunCliAgainst(*server_, args);
     EXPECT_EQ(up.exit_code, 0) << Describe(up);
     if (up.exit_code != 0) return json::object();
@@ -216,6 +218,32 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
     const Eigen::Vector3d enu = plane.ToEnu({c[1].get<double>(), c[0].get<double>(), 0.0});
     EXPECT_LT(enu.head<2>().norm(), 1.5) << f.dump();
   }
+}
+
+// A calibration whose camera rotation is 0.8 deg off: the job's extrinsic check finds the turn
+// back and localizes the session again with it. The tiny session has fewer masks than the
+// check's defaults ask for, so the test lowers its bars.
+TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
+  const std::string out = SimulateTiny("3", {"sessions=1", "calib_rotation_error_deg=0.8"});
+  ASSERT_FALSE(out.empty());
+  const json truth = ReadJson(out + "/ground_truth.json");
+  const json result = UploadSession(out, truth["sessions"][0], "turned",
+                                    {"extrinsic_check.min_masks=100", "extrinsic_check.min_z=2"});
+  bool corrected = false;
+  for (const json& w : result["warnings"]) {
+    corrected |=
+        w.get<std::string>().find("localized again with the camera turned") != std::string::npos;
+  }
+  EXPECT_TRUE(corrected) << result["warnings"].dump() << result["localization"].dump();
+  // The simulator stated the camera turned by 0.8 deg; the turn back is (0.03, 0.65, 0.47).
+  const json& p = result["parameters"];
+  EXPECT_NEAR(p["rig.camera_turn_x_deg"].get<double>(), 0.03, 0.2) << p.dump();
+  EXPECT_NEAR(p["rig.camera_turn_y_deg"].get<double>(), 0.65, 0.2) << p.dump();
+  EXPECT_NEAR(p["rig.camera_turn_z_deg"].get<double>(), 0.47, 0.25) << p.dump();
+  EXPECT_EQ(p["extrinsic_check.correct"], false);  // the second pass's parameters
+  EXPECT_NE(result["localization"]["extrinsic_check"].get<std::string>().find("masks scored"),
+            std::string::npos);
+  EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream")) << result.dump();
 }
 
 // An x/y layout in the first session's frame: the first session uses it as is, the next one

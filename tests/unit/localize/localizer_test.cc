@@ -72,7 +72,8 @@ TEST(SessionLocalizerTest, CountsLocatesAndSizesEverySphere) {
 
 // The stated camera rotation off by `error_deg` about a fixed axis; the scene is rendered with
 // the true one.
-absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg) {
+absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg,
+                                                     const Eigen::Vector3d& turn_deg = {0, 0, 0}) {
   SceneOptions so;
   so.fruits = 30;
   SyntheticScene scene = MakeScene(so);
@@ -82,6 +83,9 @@ absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg) {
   LocalizeOptions o = MaskOptions();
   o.extrinsic_check.every_n_frames = 1;
   o.extrinsic_check.min_masks = 100;
+  o.rig.camera_turn_x_deg = turn_deg.x();
+  o.rig.camera_turn_y_deg = turn_deg.y();
+  o.rig.camera_turn_z_deg = turn_deg.z();
   auto localizer = SessionLocalizer::Create(o);
   if (!localizer.ok()) return localizer.status();
   ORCHARD_RETURN_IF_ERROR(testing::Feed(scene, localizer->get()));
@@ -106,6 +110,18 @@ TEST(SessionLocalizerTest, ExtrinsicCheckWarnsOfARotatedCameraOnly) {
   const absl::StatusOr<LocalizeResult> rotated = RunWithExtrinsicError(0.7);
   ASSERT_TRUE(rotated.ok()) << rotated.status();
   EXPECT_TRUE(WarnsOfExtrinsic(rotated->summary)) << rotated->summary.extrinsic_check;
+}
+
+TEST(SessionLocalizerTest, RigTurnUndoesARotatedCalibration) {
+  const absl::StatusOr<LocalizeResult> rotated = RunWithExtrinsicError(0.7);
+  ASSERT_TRUE(rotated.ok()) << rotated.status();
+  ASSERT_TRUE(rotated->extrinsic_check.has_value());
+  const Eigen::Vector3d found = rotated->extrinsic_check->best_turn_deg;
+  const absl::StatusOr<LocalizeResult> turned = RunWithExtrinsicError(0.7, found);
+  ASSERT_TRUE(turned.ok()) << turned.status();
+  EXPECT_FALSE(WarnsOfExtrinsic(turned->summary)) << turned->summary.extrinsic_check;
+  EXPECT_LT(turned->extrinsic_check->best_turn_deg.norm(), 0.15) << turned->summary.extrinsic_check;
+  EXPECT_GT(turned->extrinsic_check->score_stated, rotated->extrinsic_check->score_stated);
 }
 
 TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmallMasks) {
