@@ -180,6 +180,9 @@ double ScoreTurn(const FloatCamera& camera, const ExtrinsicMaskSample& s,
 absl::Status ExtrinsicCheckOptions::Validate() const {
   if (every_n_frames < 1) return absl::InvalidArgumentError("every_n_frames must be >= 1");
   if (max_masks < 1) return absl::InvalidArgumentError("max_masks must be >= 1");
+  if (!(early_fraction >= 0.0 && early_fraction < 1.0)) {
+    return absl::InvalidArgumentError("early_fraction must be in [0, 1)");
+  }
   if (block_frames < 1) return absl::InvalidArgumentError("block_frames must be >= 1");
   if (!(min_area_quantile >= 0.0 && min_area_quantile < 1.0)) {
     return absl::InvalidArgumentError("min_area_quantile must be in [0, 1)");

@@ -31,6 +31,9 @@ struct ExtrinsicCheckOptions {
   // When the check warns, the job localizes the session again with the camera turned by the
   // best turn (LocalizeOptions::rig); the job takes twice as long then.
   bool correct = true;
+  // With `correct`, the job also checks once this share of the session has streamed, and
+  // starts again corrected at once when the check warns then (0: only at the end).
+  double early_fraction = 0.35;
   int every_n_frames = 2;         // frames scored: every n-th one handed to AddFrame
   int max_masks = 2000;           // masks kept; past it every other kept frame is dropped
   double max_angle_deg = 1.0;     // the search's bound on each axis of the turn

@@ -121,6 +121,11 @@ class SessionLocalizer::Impl {
 
   int64_t frames_processed() const { return summary_.frames_processed; }
 
+  std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow() const {
+    if (!options_.extrinsic_check.enabled) return std::nullopt;
+    return extrinsic_check_.Result();
+  }
+
   absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage) {
     auto stage = [&](const std::string& name, double fraction) -> absl::Status {
       return on_stage ? on_stage(name, fraction) : absl::OkStatus();
@@ -436,6 +441,10 @@ absl::Status SessionLocalizer::AddFrame(fusion::CameraFrame f) {
   return impl_->AddFrame(std::move(f));
 }
 int64_t SessionLocalizer::frames_processed() const { return impl_->frames_processed(); }
+
+std::optional<fusion::ExtrinsicCheckResult> SessionLocalizer::CheckExtrinsicNow() const {
+  return impl_->CheckExtrinsicNow();
+}
 absl::StatusOr<LocalizeResult> SessionLocalizer::Finish(const StageCallback& on_stage) {
   return impl_->Finish(on_stage);
 }

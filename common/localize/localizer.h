@@ -138,6 +138,9 @@ class SessionLocalizer {
   // Frames processed so far (for progress).
   int64_t frames_processed() const;
 
+  // The extrinsic check on the frames processed so far (nullopt when disabled).
+  std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow() const;
+
   absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage = nullptr);
 
  private:

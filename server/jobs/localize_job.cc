@@ -258,6 +258,9 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   // One pass over the session's bags: stream, then the localizer's finishing stages. A second
   // pass (the extrinsic check's correction) prefixes its stages with "corrected.".
   struct Pass {
+    // Set when the pass stopped early because the extrinsic check warned (nothing else is).
+    std::optional<fusion::ExtrinsicCheckResult> early_check;
+    double early_at = 0.0;  // the share of the session streamed then
     localize::LocalizeResult located;
     bag::StreamStats stats;
     std::vector<std::string> sink_warnings;
@@ -271,10 +274,23 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     ORCHARD_ASSIGN_OR_RETURN(std::unique_ptr<localize::SessionLocalizer> localizer,
                              localize::SessionLocalizer::Create(pass_options, std::move(layout)));
     int64_t frames = 0;
+    Pass pass;
+    const double early =
+        pass_options.extrinsic_check.correct ? pass_options.extrinsic_check.early_fraction : 0.0;
+    bool early_checked = early <= 0.0;
     auto on_frame = [&](double stamp) -> absl::Status {
       if (++frames % 25 != 0) return absl::OkStatus();
       ORCHARD_RETURN_IF_ERROR(ctx.CheckPoint());
       const double done = duration > 0 ? std::clamp((stamp - start) / duration, 0.0, 1.0) : 0.0;
+      if (!early_checked && done >= early) {
+        early_checked = true;
+        std::optional<fusion::ExtrinsicCheckResult> r = localizer->CheckExtrinsicNow();
+        if (r && r->inconsistent) {
+          pass.early_check = std::move(r);
+          pass.early_at = done;
+          return absl::AbortedError("the extrinsic check warned: starting again corrected");
+        }
+      }
       ctx.Progress(0.05 + 0.75 * done, absl::StrFormat("%s%d frames, %.0f of %.0f s", prefix,
                                                        frames, stamp - start, duration));
       return absl::OkStatus();
@@ -284,13 +300,13 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     stream_options.require_masks = pass_options.segmentation.backend == "masks";
     if (config.calibration)
       stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
-    Pass pass;
     // Decoding on this thread, the pipeline on the sink's: the two overlap.
     AsyncSink async(&sink, 32);
     absl::Status streamed = bag::StreamSession(paths, profile, stream_options, async, &pass.stats);
     absl::Status consumed = async.Close();
     if (streamed.ok()) streamed = consumed;
     if (streamed.ok()) streamed = sink.Flush();
+    if (pass.early_check) return pass;
     if (!streamed.ok()) {
       std::string msg(streamed.message());
       for (size_t i = 0; i < bags.size(); ++i) {
@@ -307,7 +323,8 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     return pass;
   };
   ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(options, layout, ""));
-  const std::optional<fusion::ExtrinsicCheckResult>& check = pass.located.extrinsic_check;
+  const std::optional<fusion::ExtrinsicCheckResult> check =
+      pass.early_check ? pass.early_check : pass.located.extrinsic_check;
   if (options.extrinsic_check.correct && check && check->inconsistent) {
     localize::LocalizeOptions corrected = options;
     corrected.rig.camera_turn_x_deg += check->best_turn_deg.x();
@@ -319,7 +336,10 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
         "{:+.2f}, {:+.2f}) deg",
         ctx.job().id, session_id, check->best_turn_deg.x(), check->best_turn_deg.y(),
         check->best_turn_deg.z());
-    const std::string first_report = pass.located.summary.extrinsic_check;
+    const std::string first_report =
+        pass.early_check ? absl::StrFormat("after %.0f %% of the session, %s",
+                                           100.0 * pass.early_at, check->BriefReport())
+                         : pass.located.summary.extrinsic_check;
     ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected."));
     warnings.push_back(absl::StrFormat(
         "the session was localized again with the camera turned by (%+.2f, %+.2f, %+.2f) deg "

@@ -6,7 +6,10 @@
 // the check's report and time; with --profile the mask-ring contrast of turns about each camera
 // axis alone, in steps of STEP_DEG.
 //
-//   extrinsic_check_bench --bag B [--opt name=value ...] [--profile STEP_DEG]
+//   extrinsic_check_bench --bag B [--opt name=value ...] [--profile STEP_DEG] [--checkpoints]
+//
+// --checkpoints also prints the check on the frames so far at every 25th frame (the job's early
+// check, extrinsic_check.early_fraction, runs at the first of these past that share).
 
 #include <chrono>
 #include <cstdio>
@@ -35,16 +38,21 @@ int main(int argc, char** argv) {
   std::vector<std::string> bags;
   std::vector<std::string> opts;
   double profile_step = 0.0;
+  bool checkpoints = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--bag" && i + 1 < argc) {
       bags.push_back(argv[++i]);
     } else if (a == "--opt" && i + 1 < argc) {
       opts.push_back(argv[++i]);
+    } else if (a == "--checkpoints") {
+      checkpoints = true;
     } else if (a == "--profile" && i + 1 < argc) {
       if (!absl::SimpleAtod(argv[++i], &profile_step)) return Fail("--profile takes degrees");
     } else {
-      return Fail("usage: extrinsic_check_bench --bag B [--opt name=value ...] [--profile S]");
+      return Fail(
+          "usage: extrinsic_check_bench --bag B [--opt name=value ...] [--profile S] "
+          "[--checkpoints]");
     }
   }
   if (bags.empty()) return Fail("no --bag");
@@ -65,8 +73,17 @@ int main(int argc, char** argv) {
   }
   auto localizer = orchard::localize::SessionLocalizer::Create(options);
   if (!localizer.ok()) return Fail(std::string(localizer.status().message()));
-  orchard::jobs::LocalizeSink sink(localizer->get(), std::nullopt,
-                                   [](double) { return absl::OkStatus(); });
+  // With --checkpoints: the check on the frames so far at every 25th frame, as the job's early
+  // check sees it.
+  int64_t frames = 0;
+  std::vector<std::pair<int64_t, orchard::fusion::ExtrinsicCheckResult>> provisional;
+  orchard::localize::SessionLocalizer* l = localizer->get();
+  orchard::jobs::LocalizeSink sink(l, std::nullopt, [&](double) {
+    if (checkpoints && ++frames % 25 == 0) {
+      if (auto r = l->CheckExtrinsicNow()) provisional.emplace_back(frames, *r);
+    }
+    return absl::OkStatus();
+  });
   orchard::bag::StreamOptions stream;
   stream.require_masks = options.segmentation.backend == "masks";
   orchard::bag::StreamStats stats;
@@ -82,6 +99,11 @@ int main(int argc, char** argv) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
               result->summary.stage_seconds["stream.extrinsic_check"]);
   for (const std::string& w : result->summary.warnings) std::printf("warning: %s\n", w.c_str());
+  for (const auto& [at, r] : provisional) {
+    std::printf("after %lld frames (%.0f %%): %s\n", static_cast<long long>(at),
+                100.0 * static_cast<double>(at) / static_cast<double>(frames),
+                r.BriefReport().c_str());
+  }
   if (result->extrinsic_check) {
     const char* axes = "xyz";
     for (size_t a = 0; a < result->extrinsic_check->profile.size(); ++a) {

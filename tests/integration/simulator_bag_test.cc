@@ -221,29 +221,36 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
 }
 
 // A calibration whose camera rotation is 0.8 deg off: the job's extrinsic check finds the turn
-// back and localizes the session again with it. The tiny session has fewer masks than the
-// check's defaults ask for, so the test lowers its bars.
+// back and localizes the session again with it, once stopping the first pass early and once at
+// its end. The tiny session has fewer masks than the check's defaults ask for, so the test
+// lowers its bars.
 TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
   const std::string out = SimulateTiny("3", {"sessions=1", "calib_rotation_error_deg=0.8"});
   ASSERT_FALSE(out.empty());
   const json truth = ReadJson(out + "/ground_truth.json");
-  const json result = UploadSession(out, truth["sessions"][0], "turned",
-                                    {"extrinsic_check.min_masks=100", "extrinsic_check.min_z=2"});
-  bool corrected = false;
-  for (const json& w : result["warnings"]) {
-    corrected |=
-        w.get<std::string>().find("localized again with the camera turned") != std::string::npos;
+  for (const std::string early_fraction : {"0.6", "0"}) {
+    SCOPED_TRACE("early_fraction " + early_fraction);
+    const json result = UploadSession(out, truth["sessions"][0], "turned" + early_fraction,
+                                      {"extrinsic_check.min_masks=60", "extrinsic_check.min_z=2",
+                                       "extrinsic_check.early_fraction=" + early_fraction});
+    bool corrected = false, stopped_early = false;
+    for (const json& w : result["warnings"]) {
+      const std::string text = w.get<std::string>();
+      corrected |= text.find("localized again with the camera turned") != std::string::npos;
+      stopped_early |= text.find("the first pass's check: after ") != std::string::npos;
+    }
+    EXPECT_TRUE(corrected) << result["warnings"].dump() << result["localization"].dump();
+    EXPECT_EQ(stopped_early, early_fraction != "0") << result["warnings"].dump();
+    // The simulator stated the camera turned by 0.8 deg; the turn back is (0.03, 0.65, 0.47).
+    const json& p = result["parameters"];
+    EXPECT_NEAR(p["rig.camera_turn_x_deg"].get<double>(), 0.03, 0.2) << p.dump();
+    EXPECT_NEAR(p["rig.camera_turn_y_deg"].get<double>(), 0.65, 0.2) << p.dump();
+    EXPECT_NEAR(p["rig.camera_turn_z_deg"].get<double>(), 0.47, 0.25) << p.dump();
+    EXPECT_EQ(p["extrinsic_check.correct"], false);  // the second pass's parameters
+    EXPECT_NE(result["localization"]["extrinsic_check"].get<std::string>().find("masks scored"),
+              std::string::npos);
+    EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream")) << result.dump();
   }
-  EXPECT_TRUE(corrected) << result["warnings"].dump() << result["localization"].dump();
-  // The simulator stated the camera turned by 0.8 deg; the turn back is (0.03, 0.65, 0.47).
-  const json& p = result["parameters"];
-  EXPECT_NEAR(p["rig.camera_turn_x_deg"].get<double>(), 0.03, 0.2) << p.dump();
-  EXPECT_NEAR(p["rig.camera_turn_y_deg"].get<double>(), 0.65, 0.2) << p.dump();
-  EXPECT_NEAR(p["rig.camera_turn_z_deg"].get<double>(), 0.47, 0.25) << p.dump();
-  EXPECT_EQ(p["extrinsic_check.correct"], false);  // the second pass's parameters
-  EXPECT_NE(result["localization"]["extrinsic_check"].get<std::string>().find("masks scored"),
-            std::string::npos);
-  EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream")) << result.dump();
 }
 
 // An x/y layout in the first session's frame: the first session uses it as is, the next one
