@@ -29,7 +29,7 @@ namespace orchard::fusion {
 struct ExtrinsicCheckOptions {
   bool enabled = true;
   // When the check warns, the job localizes the session again with the camera turned by the
-  // best turn (LocalizeOptions::rig); the job takes twice as long then.
+  // best turn (LocalizeOptions::rig); up to twice the time then (less with early_fraction).
   bool correct = true;
   // With `correct`, the job also checks once this share of the session has streamed, and
   // starts again corrected at once when the check warns then (0: only at the end).
