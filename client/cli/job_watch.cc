@@ -105,7 +105,17 @@ v1::Job WatchJobToEnd(const ClientContext& context, const std::string& job_id, b
 }
 
 int ReportJobOutcome(const v1::Job& job) {
-  if (job.state() == v1::JOB_STATE_SUCCEEDED) return kExitOk;
+  if (job.state() == v1::JOB_STATE_SUCCEEDED) {
+    const auto& fields = job.result().fields();
+    if (auto it = fields.find("warnings"); it != fields.end() && it->second.has_list_value()) {
+      for (const google::protobuf::Value& w : it->second.list_value().values()) {
+        if (w.has_string_value()) {
+          std::cerr << "orchard: warning: job " << job.id() << ": " << w.string_value() << "\n";
+        }
+      }
+    }
+    return kExitOk;
+  }
   const int code = job.error().code() != 0 ? job.error().code()
                    : job.state() == v1::JOB_STATE_CANCELLED
                        ? static_cast<int>(grpc::StatusCode::CANCELLED)

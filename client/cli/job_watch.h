@@ -14,7 +14,8 @@ namespace orchard::cli {
 orchard::v1::Job WatchJobToEnd(const ClientContext& context, const std::string& job_id, bool quiet);
 
 // Exit status for a finished job, printing the one-line error for a job that
-// did not succeed: 0 when it succeeded, 1 otherwise.
+// did not succeed, or the warnings of its result (one line each, on stderr)
+// for one that did: 0 when it succeeded, 1 otherwise.
 int ReportJobOutcome(const orchard::v1::Job& job);
 
 }  // namespace orchard::cli

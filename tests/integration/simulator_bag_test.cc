@@ -31,14 +31,16 @@ class SimulatorBagTest : public ServerTest {
   }
 
   // Uploads a simulated session's bags to `orchard` and returns its job's result.
+  // `err`, when given, receives the CLI's stderr.
   json UploadSession(const std::string& sim_dir, const json& session, const std::string& orchard,
-                     const std::vector<std::string>& params = {}) {
+                     const std::vector<std::string>& params = {}, std::string* err = nullptr) {
     std::vector<std::string> args = {"--json", "upload"};
     for (const json& bag : session["bags"]) args.push_back(sim_dir + "/" + bag.get<std::string>());
     args.insert(args.end(), {"--orchard", orchard, "--date", session["date"], "--wait"});
     for (const std::string& p : params) args.insert(args.end(), {"--param", p});
     const CliResult up = RunCliAgainst(*server_, args);
     EXPECT_EQ(up.exit_code, 0) << Describe(up);
+    if (err) *err = up.err;
     if (up.exit_code != 0) return json::object();
     const json uploaded = json::parse(up.out);
     EXPECT_EQ(uploaded["state"], "succeeded");
@@ -230,9 +232,11 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
   const json truth = ReadJson(out + "/ground_truth.json");
   for (const std::string early_fraction : {"0.6", "0"}) {
     SCOPED_TRACE("early_fraction " + early_fraction);
+    std::string err;
     const json result = UploadSession(out, truth["sessions"][0], "turned" + early_fraction,
                                       {"extrinsic_check.min_masks=60", "extrinsic_check.min_z=2",
-                                       "extrinsic_check.early_fraction=" + early_fraction});
+                                       "extrinsic_check.early_fraction=" + early_fraction},
+                                      &err);
     bool corrected = false, stopped_early = false;
     for (const json& w : result["warnings"]) {
       const std::string text = w.get<std::string>();
@@ -240,6 +244,9 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
       stopped_early |= text.find("the first pass's check: after ") != std::string::npos;
     }
     EXPECT_TRUE(corrected) << result["warnings"].dump() << result["localization"].dump();
+    // `orchard upload --wait` tells the user.
+    EXPECT_NE(err.find("orchard: warning: job "), std::string::npos) << err;
+    EXPECT_NE(err.find("localized again with the camera turned"), std::string::npos) << err;
     EXPECT_EQ(stopped_early, early_fraction != "0") << result["warnings"].dump();
     // The simulator stated the camera turned by 0.8 deg; the turn back is (0.03, 0.65, 0.47).
     const json& p = result["parameters"];
