@@ -34,6 +34,10 @@ struct ExtrinsicCheckOptions {
   // With `correct`, the job also checks once this share of the session has streamed, and
   // starts again corrected at once when the check warns then (0: only at the end).
   double early_fraction = 0.35;
+  // With `correct`, a job whose parameters set no camera turn starts from the turn of the
+  // orchard's latest job whose check confirmed it, when that job's stated extrinsic is this
+  // session's: the rig is the same from visit to visit.
+  bool reuse = true;
   int every_n_frames = 2;         // frames scored: every n-th one handed to AddFrame
   int max_masks = 2000;           // masks kept; past it every other kept frame is dropped
   double max_angle_deg = 1.0;     // the search's bound on each axis of the turn

@@ -102,6 +102,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"extrinsic_check.enabled", &o.extrinsic_check.enabled},
       {"extrinsic_check.correct", &o.extrinsic_check.correct},
       {"extrinsic_check.early_fraction", &o.extrinsic_check.early_fraction},
+      {"extrinsic_check.reuse", &o.extrinsic_check.reuse},
       {"extrinsic_check.every_n_frames", &o.extrinsic_check.every_n_frames},
       {"extrinsic_check.max_masks", &o.extrinsic_check.max_masks},
       {"extrinsic_check.max_angle_deg", &o.extrinsic_check.max_angle_deg},

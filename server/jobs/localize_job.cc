@@ -13,6 +13,7 @@
 #include "server/bag/frame_source.h"
 #include "server/jobs/async_sink.h"
 #include "server/jobs/localize_sink.h"
+#include "server/jobs/rig_turn_reuse.h"
 #include "spdlog/spdlog.h"
 
 namespace orchard::jobs {
@@ -179,6 +180,19 @@ nlohmann::json StreamJson(const bag::StreamStats& s) {
           {"warnings", s.warnings}};
 }
 
+Eigen::Vector3d CameraTurn(const localize::LocalizeOptions& o) {
+  return {o.rig.camera_turn_x_deg, o.rig.camera_turn_y_deg, o.rig.camera_turn_z_deg};
+}
+
+localize::LocalizeOptions WithTurn(localize::LocalizeOptions o, const RigTurnDonor* donor) {
+  if (donor) {
+    o.rig.camera_turn_x_deg = donor->record.turn_deg.x();
+    o.rig.camera_turn_y_deg = donor->record.turn_deg.y();
+    o.rig.camera_turn_z_deg = donor->record.turn_deg.z();
+  }
+  return o;
+}
+
 store::LocalizeResult ToStoreResult(const localize::LocalizeResult& r) {
   store::LocalizeResult out;
   for (const localize::LocalizedTree& t : r.trees) {
@@ -255,31 +269,66 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   ORCHARD_ASSIGN_OR_RETURN(localize::TreeLayout layout,
                            LoadLayout(*ctx.store(), session, &warnings));
 
+  // The orchard's confirmed camera turns, when this job may start from one of them.
+  std::vector<RigTurnDonor> donors;
+  if (options.extrinsic_check.correct && options.extrinsic_check.reuse &&
+      CameraTurn(options).norm() == 0.0) {
+    absl::StatusOr<std::vector<RigTurnDonor>> found =
+        FindRigTurnDonors(*ctx.store(), ctx.job().orchard_id, ctx.job().id);
+    if (found.ok()) {
+      donors = std::move(*found);
+    } else {
+      spdlog::warn("job J{} session S{}: the orchard's camera turns were not read: {}",
+                   ctx.job().id, session_id, found.status().ToString());
+    }
+  }
+
   // One pass over the session's bags: stream, then the localizer's finishing stages. A second
-  // pass (the extrinsic check's correction) prefixes its stages with "corrected.".
+  // pass (the extrinsic check's correction) prefixes its stages with "corrected.". Progress
+  // runs from `lo` to 0.95.
   struct Pass {
-    // Set when the pass stopped early because the extrinsic check warned (nothing else is).
+    // Set when the pass stopped early because the extrinsic check warned.
     std::optional<fusion::ExtrinsicCheckResult> early_check;
     double early_at = 0.0;  // the share of the session streamed then
+    // Set when the pass stopped at its first frame: the donor whose stated extrinsic is this
+    // session's calls for another turn than the pass started with (null: none matches).
+    bool restart = false;
+    const RigTurnDonor* rematched = nullptr;
+    double reached = 0.0;  // the progress reported last
     localize::LocalizeResult located;
     bag::StreamStats stats;
     std::vector<std::string> sink_warnings;
     std::string rig_source;
+    std::optional<geometry::Pose> stated_body_from_camera;
   };
   const double start = bags.front().summary.start_time_ns * 1e-9;
   auto run_pass = [&](const localize::LocalizeOptions& pass_options, localize::TreeLayout layout,
-                      const std::string& prefix) -> absl::StatusOr<Pass> {
+                      const std::string& prefix, double lo,
+                      const std::vector<RigTurnDonor>* match) -> absl::StatusOr<Pass> {
+    constexpr double kStreamShare = 0.83;  // of the pass's progress; the finishing stages the rest
     ORCHARD_RETURN_IF_ERROR(
-        ctx.BeginStage(prefix + "stream", 0.05, "decoding, segmenting, fusing, tracking"));
+        ctx.BeginStage(prefix + "stream", lo, "decoding, segmenting, fusing, tracking"));
     ORCHARD_ASSIGN_OR_RETURN(std::unique_ptr<localize::SessionLocalizer> localizer,
                              localize::SessionLocalizer::Create(pass_options, std::move(layout)));
     int64_t frames = 0;
     Pass pass;
+    pass.reached = lo;
     const double early =
         pass_options.extrinsic_check.correct ? pass_options.extrinsic_check.early_fraction : 0.0;
     bool early_checked = early <= 0.0;
+    LocalizeSink* sink_ptr = nullptr;
     auto on_frame = [&](double stamp) -> absl::Status {
-      if (++frames % 25 != 0) return absl::OkStatus();
+      ++frames;
+      if (match && frames == 1 && sink_ptr->stated_body_from_camera()) {
+        const RigTurnDonor* m = MatchingDonor(*match, *sink_ptr->stated_body_from_camera());
+        const Eigen::Vector3d want = m ? m->record.turn_deg : Eigen::Vector3d::Zero();
+        if ((want - CameraTurn(pass_options)).norm() > 1e-9) {
+          pass.restart = true;
+          pass.rematched = m;
+          return absl::AbortedError("another camera turn applies: starting again");
+        }
+      }
+      if (frames % 25 != 0) return absl::OkStatus();
       ORCHARD_RETURN_IF_ERROR(ctx.CheckPoint());
       const double done = duration > 0 ? std::clamp((stamp - start) / duration, 0.0, 1.0) : 0.0;
       if (!early_checked && done >= early) {
@@ -291,11 +340,13 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
           return absl::AbortedError("the extrinsic check warned: starting again corrected");
         }
       }
-      ctx.Progress(0.05 + 0.75 * done, absl::StrFormat("%s%d frames, %.0f of %.0f s", prefix,
-                                                       frames, stamp - start, duration));
+      pass.reached = lo + (0.95 - lo) * kStreamShare * done;
+      ctx.Progress(pass.reached, absl::StrFormat("%s%d frames, %.0f of %.0f s", prefix, frames,
+                                                 stamp - start, duration));
       return absl::OkStatus();
     };
     LocalizeSink sink(localizer.get(), config.calibration, on_frame);
+    sink_ptr = &sink;
     bag::StreamOptions stream_options;
     stream_options.require_masks = pass_options.segmentation.backend == "masks";
     if (config.calibration)
@@ -306,7 +357,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     absl::Status consumed = async.Close();
     if (streamed.ok()) streamed = consumed;
     if (streamed.ok()) streamed = sink.Flush();
-    if (pass.early_check) return pass;
+    if (pass.early_check || pass.restart) return pass;
     if (!streamed.ok()) {
       std::string msg(streamed.message());
       for (size_t i = 0; i < bags.size(); ++i) {
@@ -315,16 +366,42 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
       return absl::Status(streamed.code(), msg);
     }
     auto on_stage = [&](const std::string& stage, double fraction) {
-      return ctx.BeginStage(prefix + stage, 0.8 + 0.15 * fraction, prefix + stage);
+      pass.reached = lo + (0.95 - lo) * (kStreamShare + (1.0 - kStreamShare) * fraction);
+      return ctx.BeginStage(prefix + stage, pass.reached, prefix + stage);
     };
     ORCHARD_ASSIGN_OR_RETURN(pass.located, localizer->Finish(on_stage));
     pass.sink_warnings = sink.warnings();
     pass.rig_source = sink.rig_source();
+    pass.stated_body_from_camera = sink.stated_body_from_camera();
     return pass;
   };
-  ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(options, layout, ""));
+
+  // The first pass starts from the latest confirmed turn; at its first frame it starts again
+  // with the latest one whose stated extrinsic is this session's, if that is another turn.
+  const bool user_turn = CameraTurn(options).norm() > 0.0;
+  const RigTurnDonor* borrowed = nullptr;
+  if (!donors.empty() && donors.front().record.turn_deg.norm() > 0.0) borrowed = &donors.front();
+  ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(WithTurn(options, borrowed), layout, "", 0.05,
+                                               donors.empty() ? nullptr : &donors));
+  if (pass.restart) {
+    if (borrowed) {
+      warnings.push_back(absl::StrFormat(
+          "the camera turn of job J%d (session S%d) was not reused: that session's stated "
+          "LiDAR-camera extrinsic is not this one's",
+          borrowed->job_id, borrowed->session_id));
+    }
+    borrowed =
+        pass.rematched && pass.rematched->record.turn_deg.norm() > 0.0 ? pass.rematched : nullptr;
+    ORCHARD_ASSIGN_OR_RETURN(pass,
+                             run_pass(WithTurn(options, borrowed), layout, "", 0.05, nullptr));
+  }
+  options = WithTurn(options, borrowed);
+  const std::string borrowed_from =
+      borrowed ? absl::StrFormat("job J%d (session S%d)", borrowed->job_id, borrowed->session_id)
+               : "";
   const std::optional<fusion::ExtrinsicCheckResult> check =
       pass.early_check ? pass.early_check : pass.located.extrinsic_check;
+  bool corrected_here = false;
   if (options.extrinsic_check.correct && check && check->inconsistent) {
     localize::LocalizeOptions corrected = options;
     corrected.rig.camera_turn_x_deg += check->best_turn_deg.x();
@@ -333,22 +410,42 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     corrected.extrinsic_check.correct = false;
     spdlog::info(
         "job J{} session S{}: localizing again with the camera turned by ({:+.2f}, "
-        "{:+.2f}, {:+.2f}) deg",
+        "{:+.2f}, {:+.2f}) deg more",
         ctx.job().id, session_id, check->best_turn_deg.x(), check->best_turn_deg.y(),
         check->best_turn_deg.z());
     const std::string first_report =
         pass.early_check ? absl::StrFormat("after %.0f %% of the session, %s",
                                            100.0 * pass.early_at, check->BriefReport())
                          : pass.located.summary.extrinsic_check;
-    ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected."));
+    const double lo = std::min(pass.reached, 0.5);
+    ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected.", lo, nullptr));
     warnings.push_back(absl::StrFormat(
         "the session was localized again with the camera turned by (%+.2f, %+.2f, %+.2f) deg "
-        "about its x, y, z axes (extrinsic_check.correct; parameters rig.camera_turn_*_deg); "
+        "about its x, y, z axes (extrinsic_check.correct; parameters rig.camera_turn_*_deg)%s; "
         "the first pass's check: %s",
         corrected.rig.camera_turn_x_deg, corrected.rig.camera_turn_y_deg,
-        corrected.rig.camera_turn_z_deg, first_report));
+        corrected.rig.camera_turn_z_deg,
+        borrowed ? absl::StrCat(", starting from the turn of ", borrowed_from) : "", first_report));
     options = corrected;
+    corrected_here = true;
+  } else if (borrowed) {
+    warnings.push_back(absl::StrFormat(
+        "the camera was turned by (%+.2f, %+.2f, %+.2f) deg about its x, y, z axes from the "
+        "start: the orchard's latest turn for this stated LiDAR-camera extrinsic, which the "
+        "check of %s confirmed (extrinsic_check.reuse; the rig's calibration should be "
+        "corrected); this session's check: %s",
+        options.rig.camera_turn_x_deg, options.rig.camera_turn_y_deg, options.rig.camera_turn_z_deg,
+        borrowed_from, pass.located.summary.extrinsic_check));
   }
+  RigTurnRecord rig_turn;
+  if (pass.stated_body_from_camera)
+    rig_turn.stated_body_from_camera = *pass.stated_body_from_camera;
+  rig_turn.turn_deg = CameraTurn(options);
+  rig_turn.turn_from = corrected_here ? "extrinsic check"
+                       : borrowed     ? absl::StrCat("job J", borrowed->job_id)
+                       : user_turn    ? "parameters"
+                                      : "none";
+  rig_turn.check = CheckVerdict(pass.located.extrinsic_check);
   localize::LocalizeResult& located = pass.located;
   const bag::StreamStats& stats = pass.stats;
 
@@ -379,6 +476,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
                             {"pipeline", "localize"},
                             {"segmentation", options.segmentation.backend},
                             {"rig", pass.rig_source},
+                            {"rig_extrinsic", RigTurnJson(rig_turn)},
                             {"localization", SummaryJson(located.summary)},
                             {"georeference", GeoreferenceJson(located)},
                             {"stream", StreamJson(stats)},

@@ -107,6 +107,7 @@ absl::Status LocalizeSink::ResolveRig(double stamp_s) {
   }
   ORCHARD_RETURN_IF_ERROR(localizer_->SetRig(rig));
   rig_set_ = true;
+  stated_body_from_camera_ = rig.body_from_camera;
   rig_source_ = absl::StrJoin(sources, "; ");
   return absl::OkStatus();
 }

@@ -46,6 +46,11 @@ class LocalizeSink : public bag::SensorSink {
   const std::vector<std::string>& warnings() const { return warnings_; }
   // Where the rig came from ("bag" / "calibration file" per part), once resolved.
   const std::string& rig_source() const { return rig_source_; }
+  // The LiDAR-camera extrinsic as the bag or calibration file states it (before any
+  // rig.camera_turn), once resolved.
+  const std::optional<geometry::Pose>& stated_body_from_camera() const {
+    return stated_body_from_camera_;
+  }
 
  private:
   absl::Status ResolveRig(double stamp_s);
@@ -59,6 +64,7 @@ class LocalizeSink : public bag::SensorSink {
   std::map<std::pair<std::string, std::string>, geometry::Pose> transforms_;  // parent_from_child
   bool rig_set_ = false;
   std::string rig_source_;
+  std::optional<geometry::Pose> stated_body_from_camera_;
   std::vector<std::string> warnings_;
   // Frames that came before the calibration messages (same stamps), at most ~1 s of them.
   std::vector<fusion::CameraFrame> waiting_;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "absl/strings/str_cat.h"
 #include "geometry/geodetic.h"
 #include "tests/integration/cli_runner.h"
 #include "tests/integration/server_test.h"
@@ -20,8 +21,9 @@ using nlohmann::json;
 class SimulatorBagTest : public ServerTest {
  protected:
   // Runs orchard-sim --scenario tiny into a scratch directory; returns it ("" on failure).
-  std::string SimulateTiny(const std::string& seed, std::vector<std::string> sets = {}) {
-    const std::string out = ScratchFile("sim");
+  std::string SimulateTiny(const std::string& seed, std::vector<std::string> sets = {},
+                           const std::string& name = "sim") {
+    const std::string out = ScratchFile(name);
     std::vector<std::string> args = {ORCHARD_SIM_PATH, "--scenario", "tiny", "--seed", seed};
     for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
     args.insert(args.end(), {"--out", out});
@@ -227,16 +229,25 @@ TEST_F(SimulatorBagTest, LatLonTreeLayoutIsPlacedByGps) {
 // its end. The tiny session has fewer masks than the check's defaults ask for, so the test
 // lowers its bars.
 TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
-  const std::string out = SimulateTiny("3", {"sessions=1", "calib_rotation_error_deg=0.8"});
+  const std::string out = SimulateTiny("3", {"calib_rotation_error_deg=0.8"});
   ASSERT_FALSE(out.empty());
   const json truth = ReadJson(out + "/ground_truth.json");
+  ASSERT_EQ(truth["sessions"].size(), 2u);
+  const std::vector<std::string> params = {"extrinsic_check.min_masks=60",
+                                           "extrinsic_check.min_z=2"};
+  auto with = [&](const std::string& p) {
+    std::vector<std::string> all = params;
+    all.push_back(p);
+    return all;
+  };
+  json first_turned;
   for (const std::string early_fraction : {"0.6", "0"}) {
     SCOPED_TRACE("early_fraction " + early_fraction);
     std::string err;
-    const json result = UploadSession(out, truth["sessions"][0], "turned" + early_fraction,
-                                      {"extrinsic_check.min_masks=60", "extrinsic_check.min_z=2",
-                                       "extrinsic_check.early_fraction=" + early_fraction},
-                                      &err);
+    const json result =
+        UploadSession(out, truth["sessions"][0], "turned" + early_fraction,
+                      with("extrinsic_check.early_fraction=" + early_fraction), &err);
+    if (first_turned.is_null()) first_turned = result;
     bool corrected = false, stopped_early = false;
     for (const json& w : result["warnings"]) {
       const std::string text = w.get<std::string>();
@@ -257,7 +268,38 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
     EXPECT_NE(result["localization"]["extrinsic_check"].get<std::string>().find("masks scored"),
               std::string::npos);
     EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream")) << result.dump();
+    EXPECT_EQ(result["rig_extrinsic"]["turn_from"], "extrinsic check") << result.dump();
+    EXPECT_EQ(result["rig_extrinsic"]["check"], "consistent") << result.dump();
   }
+
+  // The next visit of the same rig starts from that turn: one pass, no correction.
+  std::string err;
+  const json next = UploadSession(out, truth["sessions"][1], "turned0.6", params, &err);
+  EXPECT_FALSE(next["stage_seconds"].contains("corrected.stream")) << next.dump();
+  EXPECT_NE(err.find("from the start: the orchard's latest turn for this stated"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("localized again"), std::string::npos) << err;
+  for (const char* axis : {"x", "y", "z"}) {
+    const std::string key = absl::StrCat("rig.camera_turn_", axis, "_deg");
+    EXPECT_EQ(next["parameters"][key], first_turned["parameters"][key]) << key;
+  }
+  EXPECT_EQ(next["parameters"]["extrinsic_check.correct"], true);
+  EXPECT_EQ(next["rig_extrinsic"]["turn_from"].get<std::string>().rfind("job J", 0), 0u)
+      << next.dump();
+
+  // A re-calibrated rig (the stated extrinsic is right now) does not take the old turn.
+  const std::string exact = SimulateTiny("3", {"sessions=1"}, "sim_exact");
+  ASSERT_FALSE(exact.empty());
+  const json exact_truth = ReadJson(exact + "/ground_truth.json");
+  const json fixed = UploadSession(exact, exact_truth["sessions"][0], "turned0.6", params, &err);
+  EXPECT_NE(err.find("was not reused: that session's stated LiDAR-camera extrinsic is not this"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("localized again"), std::string::npos) << err;
+  EXPECT_EQ(fixed["parameters"]["rig.camera_turn_x_deg"], 0.0) << fixed["parameters"].dump();
+  EXPECT_EQ(fixed["rig_extrinsic"]["turn_from"], "none");
+  EXPECT_EQ(fixed["rig_extrinsic"]["check"], "consistent") << fixed.dump();
 }
 
 // An x/y layout in the first session's frame: the first session uses it as is, the next one
