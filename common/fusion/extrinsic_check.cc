@@ -47,6 +47,13 @@ int MaxShiftPx(const geometry::CameraModel& camera, double angle_rad) {
   return static_cast<int>(std::ceil(angle_rad * std::max(f * 1.1, half_diagonal))) + 2;
 }
 
+// The pixel shift a camera shift of `shift_m` makes at the nearest depth that matters (points
+// nearer than that may leave the kept reach).
+int ShiftPx(const geometry::CameraModel& camera, double shift_m) {
+  constexpr double kNearM = 1.0;
+  return static_cast<int>(std::ceil(std::max(camera.fx, camera.fy) * shift_m / kNearM));
+}
+
 std::vector<ExtrinsicMaskSample> SampleMasks(const geometry::CameraModel& camera,
                                              const CameraView& view,
                                              const ProjectedPoints& projected,
@@ -62,7 +69,8 @@ std::vector<ExtrinsicMaskSample> SampleMasks(const geometry::CameraModel& camera
     cv::bitwise_or(
         dst, in.mask(cv::Rect(box.x - in.box.x, box.y - in.box.y, box.width, box.height)), dst);
   }
-  const int shift = MaxShiftPx(camera, std::sqrt(3.0) * options.max_angle_deg * kDegToRad);
+  const int shift = MaxShiftPx(camera, std::sqrt(3.0) * options.max_angle_deg * kDegToRad) +
+                    ShiftPx(camera, std::sqrt(3.0) * options.max_shift_m);
   const int pad = options.ring_px + shift;
   const cv::Mat ring_kernel = cv::getStructuringElement(
       cv::MORPH_ELLIPSE, cv::Size(2 * options.ring_px + 1, 2 * options.ring_px + 1));
@@ -153,15 +161,17 @@ double ContrastInPlace(const std::vector<float>& in, std::vector<float>* ring, d
          (static_cast<double>(in.size()) * static_cast<double>(ring->size()));
 }
 
-// The contrast of one mask with its points turned by `turn` (camera_stated_from_turned).
+// The contrast of one mask with the camera moved by `turn` and `shift` (camera_stated_from_moved
+// = [turn | shift]).
 double ScoreTurn(const FloatCamera& camera, const ExtrinsicMaskSample& s,
-                 const Eigen::Matrix3f& turn, const ExtrinsicCheckOptions& options,
-                 std::vector<float>* in, std::vector<float>* ring) {
+                 const Eigen::Matrix3f& turn, const Eigen::Vector3f& shift,
+                 const ExtrinsicCheckOptions& options, std::vector<float>* in,
+                 std::vector<float>* ring) {
   in->clear();
   ring->clear();
-  const Eigen::Matrix3f turned_from_stated = turn.transpose();
+  const Eigen::Matrix3f moved_from_stated = turn.transpose();
   for (const Eigen::Vector3f& p : s.points) {
-    const Eigen::Vector3f q = turned_from_stated * p;
+    const Eigen::Vector3f q = moved_from_stated * (p - shift);
     int x = 0, y = 0;
     if (!PixelOf(camera, q, &x, &y)) continue;
     x -= s.area.x;
@@ -202,6 +212,13 @@ absl::Status ExtrinsicCheckOptions::Validate() const {
     return absl::InvalidArgumentError("profile_step_deg must be >= 0");
   }
   if (!(warn_angle_deg > 0.0)) return absl::InvalidArgumentError("warn_angle_deg must be > 0");
+  if (!(max_shift_m >= 0.0 && max_shift_m <= 0.2)) {
+    return absl::InvalidArgumentError("max_shift_m must be in [0, 0.2]");
+  }
+  if (!(shift_step_m_per_deg > 0.0)) {
+    return absl::InvalidArgumentError("shift_step_m_per_deg must be > 0");
+  }
+  if (!(warn_shift_m > 0.0)) return absl::InvalidArgumentError("warn_shift_m must be > 0");
   if (!(min_z > 0.0)) return absl::InvalidArgumentError("min_z must be > 0");
   if (min_masks < 1) return absl::InvalidArgumentError("min_masks must be >= 1");
   return absl::OkStatus();
@@ -229,7 +246,10 @@ void ExtrinsicCheck::AddFrame(const geometry::CameraModel& camera, const CameraV
   std::vector<float> in, ring;
   bool kept = false;
   for (ExtrinsicMaskSample& s : samples) {
-    if (ScoreTurn(fcam, s, Eigen::Matrix3f::Identity(), options_, &in, &ring) < 0.0) continue;
+    if (ScoreTurn(fcam, s, Eigen::Matrix3f::Identity(), Eigen::Vector3f::Zero(), options_, &in,
+                  &ring) < 0.0) {
+      continue;
+    }
     s.frame = frames_;
     masks_.push_back(std::move(s));
     kept = true;
@@ -251,12 +271,13 @@ void ExtrinsicCheck::Thin() {
   stride_ *= 2;
 }
 
-double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg,
+double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg, const Eigen::Vector3d& shift_m,
                              std::vector<double>* per_block) const {
   if (masks_.empty() || !camera_) return 0.0;
   const Eigen::Vector3d w = turn_deg * kDegToRad;
   Eigen::Matrix3f turn = Eigen::Matrix3f::Identity();
   if (w.norm() > 0.0) turn = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix().cast<float>();
+  const Eigen::Vector3f shift = shift_m.cast<float>();
   const FloatCamera fcam = ToFloat(*camera_);
   std::vector<float> in, ring;
   const int blocks = (frames_ + options_.block_frames - 1) / options_.block_frames;
@@ -268,7 +289,7 @@ double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg,
   for (const ExtrinsicMaskSample& s : masks_) {
     if (s.area_px < min_area) continue;
     ++scored;
-    const double v = std::max(0.0, ScoreTurn(fcam, s, turn, options_, &in, &ring));
+    const double v = std::max(0.0, ScoreTurn(fcam, s, turn, shift, options_, &in, &ring));
     total += v;
     sum[s.frame / options_.block_frames] += v;
     ++count[s.frame / options_.block_frames];
@@ -307,19 +328,26 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
   std::vector<double> stated_blocks;
   r.score_stated = Score(Eigen::Vector3d::Zero(), &stated_blocks);
   ++r.evaluations;
-  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  // Coordinates: the turn about x, y, z (degrees), then, with max_shift_m, the shift across the
+  // line of sight (metres). Along it a shift hardly moves a point, and the score drifts there:
+  // exact sessions preferred the camera 0.5-1 cm back, at up to 4.8 standard errors.
+  const int dims = options_.max_shift_m > 0.0 ? 5 : 3;
+  Eigen::Matrix<double, 6, 1> best = Eigen::Matrix<double, 6, 1>::Zero();
+  const auto bound = [&](int axis) {
+    return axis < 3 ? options_.max_angle_deg : options_.max_shift_m;
+  };
   double best_score = r.score_stated;
   for (double step = options_.initial_step_deg; step >= options_.final_step_deg * 0.999;
        step /= 2.0) {
     for (bool moved = true; moved;) {
       moved = false;
-      for (int axis = 0; axis < 3; ++axis) {
+      for (int axis = 0; axis < dims; ++axis) {
+        const double axis_step = axis < 3 ? step : step * options_.shift_step_m_per_deg;
         for (double sign : {1.0, -1.0}) {
-          Eigen::Vector3d t = best;
-          t[axis] =
-              std::clamp(t[axis] + sign * step, -options_.max_angle_deg, options_.max_angle_deg);
+          Eigen::Matrix<double, 6, 1> t = best;
+          t[axis] = std::clamp(t[axis] + sign * axis_step, -bound(axis), bound(axis));
           if (t == best) continue;
-          const double v = Score(t);
+          const double v = Score(t.head<3>(), t.tail<3>());
           ++r.evaluations;
           if (v > best_score) {
             best_score = v;
@@ -330,13 +358,14 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
       }
     }
   }
-  r.best_turn_deg = best;
+  r.best_turn_deg = best.head<3>();
+  r.best_shift_m = best.tail<3>();
   r.score_best = best_score;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (std::abs(best[axis]) >= options_.max_angle_deg) r.at_search_limit = true;
+  for (int axis = 0; axis < dims; ++axis) {
+    if (std::abs(best[axis]) >= bound(axis)) r.at_search_limit = true;
   }
   std::vector<double> best_blocks;
-  Score(best, &best_blocks);
+  Score(r.best_turn_deg, r.best_shift_m, &best_blocks);
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (size_t b = 0; b < best_blocks.size(); ++b) {
@@ -363,8 +392,9 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
     }
   }
   r.checked = r.masks >= options_.min_masks;
-  r.inconsistent =
-      r.checked && r.best_turn_deg.norm() >= options_.warn_angle_deg && r.z >= options_.min_z;
+  r.inconsistent = r.checked && r.z >= options_.min_z &&
+                   (r.best_turn_deg.norm() >= options_.warn_angle_deg ||
+                    r.best_shift_m.norm() >= options_.warn_shift_m);
   return r;
 }
 
@@ -377,6 +407,11 @@ std::string ExtrinsicCheckResult::BriefReport() const {
       masks, masks_kept, frames, points, best_turn_deg.x(), best_turn_deg.y(), best_turn_deg.z(),
       best_turn_deg.norm(), at_search_limit ? ", at the search's limit" : "", score_stated,
       score_best, z, evaluations);
+  if (best_shift_m.norm() > 0.0) {
+    absl::StrAppend(&s, absl::StrFormat("; with the camera shifted by (%+.1f, %+.1f, %+.1f) cm",
+                                        100 * best_shift_m.x(), 100 * best_shift_m.y(),
+                                        100 * best_shift_m.z()));
+  }
   if (!checked) absl::StrAppend(&s, "; too few masks to judge");
   if (inconsistent) absl::StrAppend(&s, "; INCONSISTENT");
   return s;

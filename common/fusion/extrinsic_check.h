@@ -43,6 +43,13 @@ struct ExtrinsicCheckOptions {
   double max_angle_deg = 1.0;     // the search's bound on each axis of the turn
   double initial_step_deg = 0.4;  // coordinate search: steps halved down to final_step_deg
   double final_step_deg = 0.05;
+  // The camera's position across the line of sight (its x and y) is searched too, within
+  // +-max_shift_m on each axis (0: the rotation only), in steps of shift_step_m_per_deg times
+  // the turn's step. A shift of the camera by s moves a point at depth z by about f s / z
+  // pixels: at one depth it looks like a turn, and the fruit's spread in depth tells the two
+  // apart.
+  double max_shift_m = 0.0;
+  double shift_step_m_per_deg = 0.025;
   int ring_px = 3;       // width of the ring around each mask
   int min_mask_px = 40;  // smaller masks are not kept
   // Of the kept masks only those at least as large as this quantile of their areas are scored:
@@ -61,6 +68,7 @@ struct ExtrinsicCheckOptions {
   // taken over blocks of block_frames consecutive kept frames, since neighbouring frames see
   // the same fruit.
   double warn_angle_deg = 0.3;
+  double warn_shift_m = 0.01;  // or the best shift at least this long
   double min_z = 4.0;
   int min_masks = 200;
   int block_frames = 5;
@@ -77,7 +85,10 @@ struct ExtrinsicCheckResult {
   // The turn of the camera (rotation vector, camera axes x right, y down, z forward, degrees)
   // that fits best: the stated map_from_camera times this rotation.
   Eigen::Vector3d best_turn_deg = Eigen::Vector3d::Zero();
-  bool at_search_limit = false;  // some axis at +-max_angle_deg: the error may be larger
+  // With max_shift_m: the camera's shift along its x and y axes (metres; z is 0) with that
+  // turn, the stated map_from_camera times [turn | shift].
+  Eigen::Vector3d best_shift_m = Eigen::Vector3d::Zero();
+  bool at_search_limit = false;  // some axis at its bound: the error may be larger
   double score_stated = 0.0;     // mean mask-ring contrast at the stated rotation
   double score_best = 0.0;       // at the best turn
   double z = 0.0;  // the best turn's gain over the stated rotation, in standard errors (blocks)
@@ -117,7 +128,12 @@ class ExtrinsicCheck {
 
   // The mean contrast of the kept masks with the camera turned by `turn_deg`, and per block of
   // block_frames kept frames (-1 where a block has no mask).
-  double Score(const Eigen::Vector3d& turn_deg, std::vector<double>* per_block = nullptr) const;
+  double Score(const Eigen::Vector3d& turn_deg, std::vector<double>* per_block = nullptr) const {
+    return Score(turn_deg, Eigen::Vector3d::Zero(), per_block);
+  }
+  // The same with the camera also shifted by `shift_m` (its axes, after the turn).
+  double Score(const Eigen::Vector3d& turn_deg, const Eigen::Vector3d& shift_m,
+               std::vector<double>* per_block = nullptr) const;
 
   const std::vector<ExtrinsicMaskSample>& masks() const { return masks_; }
 

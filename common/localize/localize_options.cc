@@ -69,6 +69,11 @@ absl::Status LocalizeOptions::Validate() const {
       return absl::InvalidArgumentError("rig: camera_turn_*_deg must be within +-5");
     }
   }
+  for (double s : {rig.camera_shift_x_m, rig.camera_shift_y_m, rig.camera_shift_z_m}) {
+    if (!(std::abs(s) <= 0.2)) {
+      return absl::InvalidArgumentError("rig: camera_shift_*_m must be within +-0.2");
+    }
+  }
   if (!(small_fruit.max_session_diameter_m >= 0.0) || small_fruit.min_total_frames < 0 ||
       small_fruit.min_visible_frames < 0) {
     return absl::InvalidArgumentError(

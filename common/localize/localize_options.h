@@ -246,12 +246,16 @@ struct LocalizeOptions {
   geometry::GeoreferenceOptions georeference;
   PipelineOptions pipeline;
   // A turn of the camera on top of the rig's stated extrinsic (degrees about the camera's x
-  // right, y down, z forward axes): the correction an extrinsic check found (ExtrinsicCheck's
-  // best turn), or one set by hand.
+  // right, y down, z forward axes), and a shift along those axes after the turn (metres): the
+  // correction an extrinsic check found (ExtrinsicCheck's best turn and shift), or one set by
+  // hand. The camera is then stated body_from_camera * [turn | shift].
   struct RigAdjustment {
     double camera_turn_x_deg = 0.0;
     double camera_turn_y_deg = 0.0;
     double camera_turn_z_deg = 0.0;
+    double camera_shift_x_m = 0.0;
+    double camera_shift_y_m = 0.0;
+    double camera_shift_z_m = 0.0;
   } rig;
 
   absl::Status Validate() const;

@@ -57,11 +57,15 @@ class SessionLocalizer::Impl {
     rig_ = rig;
     const Eigen::Vector3d turn(options_.rig.camera_turn_x_deg, options_.rig.camera_turn_y_deg,
                                options_.rig.camera_turn_z_deg);
+    const Eigen::Vector3d shift(options_.rig.camera_shift_x_m, options_.rig.camera_shift_y_m,
+                                options_.rig.camera_shift_z_m);
+    geometry::Pose adjustment = geometry::Pose::Identity();
     if (turn.norm() > 0.0) {
-      rig_->body_from_camera.linear() =
-          rig_->body_from_camera.linear() *
+      adjustment.linear() =
           Eigen::AngleAxisd(turn.norm() * M_PI / 180.0, turn.normalized()).matrix();
     }
+    adjustment.translation() = shift;
+    rig_->body_from_camera = rig_->body_from_camera * adjustment;
     return absl::OkStatus();
   }
   bool HasRig() const { return rig_.has_value(); }
@@ -352,14 +356,19 @@ class SessionLocalizer::Impl {
     summary_.extrinsic_check = r.BriefReport();
     if (!r.inconsistent) return;
     const Eigen::Vector3d& t = r.best_turn_deg;
+    const Eigen::Vector3d s = 100.0 * r.best_shift_m;
     summary_.warnings.push_back(absl::StrFormat(
-        "the LiDAR-camera extrinsic rotation looks off by about %.2f deg%s: the masks fit the "
+        "the LiDAR-camera extrinsic looks off by about %.2f deg%s%s: the masks fit the "
         "LiDAR depth best with the camera turned by (%+.2f, %+.2f, %+.2f) deg about its x, y, z "
-        "axes (mask-ring depth contrast %.3f stated, %.3f turned, %.1f standard errors, "
+        "axes%s (mask-ring depth contrast %.3f stated, %.3f turned, %.1f standard errors, "
         "%d masks in %d frames); check the calibration (camera frame, /tf_static or "
         "calibration file)",
-        t.norm(), r.at_search_limit ? " or more" : "", t.x(), t.y(), t.z(), r.score_stated,
-        r.score_best, r.z, r.masks, r.frames));
+        t.norm(), s.norm() > 0.0 ? absl::StrFormat(" and %.1f cm", s.norm()) : "",
+        r.at_search_limit ? " or more" : "", t.x(), t.y(), t.z(),
+        s.norm() > 0.0 ? absl::StrFormat(" and shifted by (%+.1f, %+.1f, %+.1f) cm along them",
+                                         s.x(), s.y(), s.z())
+                       : "",
+        r.score_stated, r.score_best, r.z, r.masks, r.frames));
   }
 
   // GPS fixes at times the trajectory covers become (map position, fix) pairs.

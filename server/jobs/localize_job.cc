@@ -180,17 +180,37 @@ nlohmann::json StreamJson(const bag::StreamStats& s) {
           {"warnings", s.warnings}};
 }
 
-Eigen::Vector3d CameraTurn(const localize::LocalizeOptions& o) {
-  return {o.rig.camera_turn_x_deg, o.rig.camera_turn_y_deg, o.rig.camera_turn_z_deg};
+CameraMove MoveOf(const localize::LocalizeOptions& o) {
+  CameraMove m;
+  m << o.rig.camera_turn_x_deg, o.rig.camera_turn_y_deg, o.rig.camera_turn_z_deg,
+      o.rig.camera_shift_x_m, o.rig.camera_shift_y_m, o.rig.camera_shift_z_m;
+  return m;
 }
 
-localize::LocalizeOptions WithTurn(localize::LocalizeOptions o, const RigTurnDonor* donor) {
-  if (donor) {
-    o.rig.camera_turn_x_deg = donor->record.turn_deg.x();
-    o.rig.camera_turn_y_deg = donor->record.turn_deg.y();
-    o.rig.camera_turn_z_deg = donor->record.turn_deg.z();
-  }
+localize::LocalizeOptions WithMove(localize::LocalizeOptions o, const CameraMove& m) {
+  o.rig.camera_turn_x_deg = m[0];
+  o.rig.camera_turn_y_deg = m[1];
+  o.rig.camera_turn_z_deg = m[2];
+  o.rig.camera_shift_x_m = m[3];
+  o.rig.camera_shift_y_m = m[4];
+  o.rig.camera_shift_z_m = m[5];
   return o;
+}
+
+// The options with a donor's move (unchanged without one).
+localize::LocalizeOptions WithTurn(localize::LocalizeOptions o, const RigTurnDonor* donor) {
+  return donor ? WithMove(std::move(o), MoveOf(donor->record)) : o;
+}
+
+// "(+0.35, +0.35, +0.05) deg about its x, y, z axes[ and shifted by (+1.0, ...) cm along them]"
+std::string DescribeMove(const CameraMove& m) {
+  std::string s =
+      absl::StrFormat("(%+.2f, %+.2f, %+.2f) deg about its x, y, z axes", m[0], m[1], m[2]);
+  if (m.tail<3>().norm() > 0.0) {
+    absl::StrAppend(&s, absl::StrFormat(" and shifted by (%+.1f, %+.1f, %+.1f) cm along them",
+                                        100 * m[3], 100 * m[4], 100 * m[5]));
+  }
+  return s;
 }
 
 store::LocalizeResult ToStoreResult(const localize::LocalizeResult& r) {
@@ -272,7 +292,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   // The orchard's confirmed camera turns, when this job may start from one of them.
   std::vector<RigTurnDonor> donors;
   if (options.extrinsic_check.correct && options.extrinsic_check.reuse &&
-      CameraTurn(options).norm() == 0.0) {
+      MoveOf(options).norm() == 0.0) {
     absl::StatusOr<std::vector<RigTurnDonor>> found =
         FindRigTurnDonors(*ctx.store(), ctx.job().orchard_id, ctx.job().id);
     if (found.ok()) {
@@ -321,8 +341,8 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
       ++frames;
       if (match && frames == 1 && sink_ptr->stated_body_from_camera()) {
         const RigTurnDonor* m = MatchingDonor(*match, *sink_ptr->stated_body_from_camera());
-        const Eigen::Vector3d want = m ? m->record.turn_deg : Eigen::Vector3d::Zero();
-        if ((want - CameraTurn(pass_options)).norm() > 1e-9) {
+        const CameraMove want = m ? MoveOf(m->record) : CameraMove::Zero();
+        if ((want - MoveOf(pass_options)).norm() > 1e-12) {
           pass.restart = true;
           pass.rematched = m;
           return absl::AbortedError("another camera turn applies: starting again");
@@ -378,9 +398,9 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
 
   // The first pass starts from the latest confirmed turn; at its first frame it starts again
   // with the latest one whose stated extrinsic is this session's, if that is another turn.
-  const bool user_turn = CameraTurn(options).norm() > 0.0;
+  const bool user_turn = MoveOf(options).norm() > 0.0;
   const RigTurnDonor* borrowed = nullptr;
-  if (!donors.empty() && donors.front().record.turn_deg.norm() > 0.0) borrowed = &donors.front();
+  if (!donors.empty() && MoveOf(donors.front().record).norm() > 0.0) borrowed = &donors.front();
   ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(WithTurn(options, borrowed), layout, "", 0.05,
                                                donors.empty() ? nullptr : &donors));
   if (pass.restart) {
@@ -391,7 +411,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
           borrowed->job_id, borrowed->session_id));
     }
     borrowed =
-        pass.rematched && pass.rematched->record.turn_deg.norm() > 0.0 ? pass.rematched : nullptr;
+        pass.rematched && MoveOf(pass.rematched->record).norm() > 0.0 ? pass.rematched : nullptr;
     ORCHARD_ASSIGN_OR_RETURN(pass,
                              run_pass(WithTurn(options, borrowed), layout, "", 0.05, nullptr));
   }
@@ -403,16 +423,12 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
       pass.early_check ? pass.early_check : pass.located.extrinsic_check;
   bool corrected_here = false;
   if (options.extrinsic_check.correct && check && check->inconsistent) {
-    localize::LocalizeOptions corrected = options;
-    corrected.rig.camera_turn_x_deg += check->best_turn_deg.x();
-    corrected.rig.camera_turn_y_deg += check->best_turn_deg.y();
-    corrected.rig.camera_turn_z_deg += check->best_turn_deg.z();
+    CameraMove found;
+    found << check->best_turn_deg, check->best_shift_m;
+    localize::LocalizeOptions corrected = WithMove(options, MoveOf(options) + found);
     corrected.extrinsic_check.correct = false;
-    spdlog::info(
-        "job J{} session S{}: localizing again with the camera turned by ({:+.2f}, "
-        "{:+.2f}, {:+.2f}) deg more",
-        ctx.job().id, session_id, check->best_turn_deg.x(), check->best_turn_deg.y(),
-        check->best_turn_deg.z());
+    spdlog::info("job J{} session S{}: localizing again with the camera turned by {} more",
+                 ctx.job().id, session_id, DescribeMove(found));
     const std::string first_report =
         pass.early_check ? absl::StrFormat("after %.0f %% of the session, %s",
                                            100.0 * pass.early_at, check->BriefReport())
@@ -420,27 +436,24 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     const double lo = std::min(pass.reached, 0.5);
     ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected.", lo, nullptr));
     warnings.push_back(absl::StrFormat(
-        "the session was localized again with the camera turned by (%+.2f, %+.2f, %+.2f) deg "
-        "about its x, y, z axes (extrinsic_check.correct; parameters rig.camera_turn_*_deg)%s; "
-        "the first pass's check: %s",
-        corrected.rig.camera_turn_x_deg, corrected.rig.camera_turn_y_deg,
-        corrected.rig.camera_turn_z_deg,
+        "the session was localized again with the camera turned by %s (extrinsic_check.correct; "
+        "parameters rig.camera_turn_*_deg, rig.camera_shift_*_m)%s; the first pass's check: %s",
+        DescribeMove(MoveOf(corrected)),
         borrowed ? absl::StrCat(", starting from the turn of ", borrowed_from) : "", first_report));
     options = corrected;
     corrected_here = true;
   } else if (borrowed) {
     warnings.push_back(absl::StrFormat(
-        "the camera was turned by (%+.2f, %+.2f, %+.2f) deg about its x, y, z axes from the "
-        "start: the orchard's latest turn for this stated LiDAR-camera extrinsic, which the "
-        "check of %s confirmed (extrinsic_check.reuse; the rig's calibration should be "
-        "corrected); this session's check: %s",
-        options.rig.camera_turn_x_deg, options.rig.camera_turn_y_deg, options.rig.camera_turn_z_deg,
-        borrowed_from, pass.located.summary.extrinsic_check));
+        "the camera was turned by %s from the start: the orchard's latest turn for this stated "
+        "LiDAR-camera extrinsic, which the check of %s confirmed (extrinsic_check.reuse; the "
+        "rig's calibration should be corrected); this session's check: %s",
+        DescribeMove(MoveOf(options)), borrowed_from, pass.located.summary.extrinsic_check));
   }
   RigTurnRecord rig_turn;
   if (pass.stated_body_from_camera)
     rig_turn.stated_body_from_camera = *pass.stated_body_from_camera;
-  rig_turn.turn_deg = CameraTurn(options);
+  rig_turn.turn_deg = MoveOf(options).head<3>();
+  rig_turn.shift_m = MoveOf(options).tail<3>();
   rig_turn.turn_from = corrected_here ? "extrinsic check"
                        : borrowed     ? absl::StrCat("job J", borrowed->job_id)
                        : user_turn    ? "parameters"

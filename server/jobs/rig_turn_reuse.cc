@@ -15,6 +15,7 @@ nlohmann::json RigTurnJson(const RigTurnRecord& r) {
       {"stated_body_from_camera",
        {{"translation_m", {t.x(), t.y(), t.z()}}, {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}}}},
       {"camera_turn_deg", {r.turn_deg.x(), r.turn_deg.y(), r.turn_deg.z()}},
+      {"camera_shift_m", {r.shift_m.x(), r.shift_m.y(), r.shift_m.z()}},
       {"turn_from", r.turn_from},
       {"check", r.check}};
 }
@@ -34,6 +35,12 @@ std::optional<RigTurnRecord> ParseRigTurn(const nlohmann::json& job_result) {
         Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
     r.stated_body_from_camera.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
     r.turn_deg = Eigen::Vector3d(turn[0], turn[1], turn[2]);
+    if (j.contains("camera_shift_m")) {  // absent in the records of the first version
+      const std::vector<double> shift = j["camera_shift_m"].get<std::vector<double>>();
+      if (shift.size() != 3) return std::nullopt;
+      r.shift_m = Eigen::Vector3d(shift[0], shift[1], shift[2]);
+      if (!r.shift_m.allFinite() || r.shift_m.cwiseAbs().maxCoeff() > 0.2) return std::nullopt;
+    }
     r.turn_from = j.at("turn_from").get<std::string>();
     r.check = j.at("check").get<std::string>();
     if (!r.turn_deg.allFinite() || r.turn_deg.cwiseAbs().maxCoeff() > 5.0) return std::nullopt;
@@ -41,6 +48,12 @@ std::optional<RigTurnRecord> ParseRigTurn(const nlohmann::json& job_result) {
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }
+}
+
+CameraMove MoveOf(const RigTurnRecord& r) {
+  CameraMove m;
+  m << r.turn_deg, r.shift_m;
+  return m;
 }
 
 std::string CheckVerdict(const std::optional<fusion::ExtrinsicCheckResult>& check) {

@@ -30,12 +30,15 @@ RigTurnRecord Record(const geometry::Pose& stated, const Eigen::Vector3d& turn,
 }
 
 TEST(RigTurnRecordTest, RoundTripsThroughTheJobResult) {
-  const RigTurnRecord r = Record(Stated(91.0), {0.35, -0.2, 0.05}, "consistent");
+  RigTurnRecord r = Record(Stated(91.0), {0.35, -0.2, 0.05}, "consistent");
+  r.shift_m = {0.012, -0.004, 0.0};
   const nlohmann::json result = {{"fruit_count", 3}, {"rig_extrinsic", RigTurnJson(r)}};
   const std::optional<RigTurnRecord> back = ParseRigTurn(nlohmann::json::parse(result.dump()));
   ASSERT_TRUE(back);
   EXPECT_TRUE(SameStatedExtrinsic(back->stated_body_from_camera, r.stated_body_from_camera));
   EXPECT_NEAR((back->turn_deg - r.turn_deg).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((back->shift_m - r.shift_m).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((MoveOf(*back) - MoveOf(r)).norm(), 0.0, 1e-12);
   EXPECT_EQ(back->turn_from, "extrinsic check");
   EXPECT_EQ(back->check, "consistent");
 }
@@ -44,6 +47,13 @@ TEST(RigTurnRecordTest, RejectsMissingOrMalformedRecords) {
   EXPECT_FALSE(ParseRigTurn(nlohmann::json::object()));
   EXPECT_FALSE(ParseRigTurn(nlohmann::json::array()));
   nlohmann::json j = {{"rig_extrinsic", RigTurnJson(Record(Stated(0), {0.1, 0, 0}, "consistent"))}};
+  nlohmann::json no_shift = j;  // a record of the first version: no shift
+  no_shift["rig_extrinsic"].erase("camera_shift_m");
+  ASSERT_TRUE(ParseRigTurn(no_shift));
+  EXPECT_EQ(ParseRigTurn(no_shift)->shift_m.norm(), 0.0);
+  nlohmann::json far_shift = j;
+  far_shift["rig_extrinsic"]["camera_shift_m"] = {0.5, 0.0, 0.0};  // past rig's +-0.2 m
+  EXPECT_FALSE(ParseRigTurn(far_shift));
   nlohmann::json no_check = j;
   no_check["rig_extrinsic"].erase("check");
   EXPECT_FALSE(ParseRigTurn(no_check));

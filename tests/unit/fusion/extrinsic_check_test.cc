@@ -112,7 +112,8 @@ ExtrinsicCheckOptions SceneOptions() {
 
 // Runs the check on `frames` scenes with the camera's stated pose = true pose x `error`.
 ExtrinsicCheckResult Check(const Eigen::Matrix3d& error, int frames,
-                           const ExtrinsicCheckOptions& options = SceneOptions()) {
+                           const ExtrinsicCheckOptions& options = SceneOptions(),
+                           const Eigen::Vector3d& shift_error = Eigen::Vector3d::Zero()) {
   const geometry::CameraModel camera = testing::DistortedCamera();
   std::mt19937 rng(7);
   ExtrinsicCheck check(options);
@@ -121,6 +122,7 @@ ExtrinsicCheckResult Check(const Eigen::Matrix3d& error, int frames,
     CameraView view;
     view.frame = f;
     view.map_from_camera.linear() = error;
+    view.map_from_camera.translation() = shift_error;
     const ProjectedPoints projected = ProjectPoints(camera, view.map_from_camera.inverse(),
                                                     scene.points.view(), ProjectionOptions{});
     check.AddFrame(camera, view, projected, scene.points.view(), scene.masks);
@@ -158,6 +160,41 @@ TEST(ExtrinsicCheckTest, FindsTheTurnThatUndoesARotatedCalibration) {
   EXPECT_LT((r.best_turn_deg - expected).norm(), 0.12)
       << r.BriefReport() << " expected " << expected.transpose();
   EXPECT_GT(r.z, 4.0);
+}
+
+// A camera stated 2 cm off sideways: a turn alone fits the fruit at one depth only; with the
+// shift searched the fit is near the truth at every depth.
+TEST(ExtrinsicCheckTest, FindsTheShiftOfAShiftedCamera) {
+  const Eigen::Vector3d error(0.02, -0.01, 0.0);
+  ExtrinsicCheckOptions o = SceneOptions();
+  const ExtrinsicCheckResult turned = Check(Eigen::Matrix3d::Identity(), 10, o, error);
+  o.max_shift_m = 0.04;
+  const ExtrinsicCheckResult moved = Check(Eigen::Matrix3d::Identity(), 10, o, error);
+  EXPECT_TRUE(turned.inconsistent) << turned.BriefReport();
+  EXPECT_TRUE(moved.inconsistent) << moved.BriefReport();
+  EXPECT_EQ(turned.best_shift_m.norm(), 0.0);
+  EXPECT_GT(moved.score_best, turned.score_best) << moved.BriefReport();
+  // Where a point of a fruit at 1.4 m and at 2.2 m lands, with the found correction, against
+  // where it truly lands: map_from_stated = [I | error], the found camera = stated x [R | s].
+  const geometry::CameraModel camera = testing::DistortedCamera();
+  auto pixel_error = [&](const ExtrinsicCheckResult& r, double depth) {
+    const Eigen::Vector3d w = r.best_turn_deg * kDeg;
+    geometry::Pose found = geometry::Pose::Identity();
+    if (w.norm() > 0) found.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix();
+    found.translation() = r.best_shift_m;
+    geometry::Pose stated = geometry::Pose::Identity();
+    stated.translation() = error;
+    const Eigen::Vector3d p(0.1, -0.05, depth);  // in the true camera
+    const Eigen::Vector3d seen = (stated * found).inverse() * p;
+    return (*geometry::Project(camera, seen) - *geometry::Project(camera, p)).norm();
+  };
+  for (double depth : {1.4, 2.2}) {
+    SCOPED_TRACE(depth);
+    EXPECT_LT(pixel_error(moved, depth), 1.5) << moved.BriefReport();
+    EXPECT_LT(pixel_error(moved, depth), pixel_error(turned, depth) + 0.5);
+  }
+  EXPECT_NEAR(moved.best_shift_m.x(), -0.02, 0.008) << moved.BriefReport();
+  EXPECT_NEAR(moved.best_shift_m.y(), 0.01, 0.008) << moved.BriefReport();
 }
 
 TEST(ExtrinsicCheckTest, SmallErrorIsReportedButNotWarned) {
@@ -249,6 +286,14 @@ TEST(ExtrinsicCheckOptionsTest, ValidateRejectsBadValues) {
   EXPECT_FALSE(o.Validate().ok());
   o = {};
   o.max_points_per_mask = 3;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.max_shift_m = -0.01;
+  EXPECT_FALSE(o.Validate().ok());
+  o.max_shift_m = 0.5;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.warn_shift_m = 0.0;
   EXPECT_FALSE(o.Validate().ok());
 }
 

@@ -92,9 +92,28 @@ absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg,
   return (*localizer)->Finish();
 }
 
+// The stated camera `error_m` off along its own axes, corrected by rig.camera_shift_*_m.
+absl::StatusOr<LocalizeResult> RunWithShiftedCamera(const Eigen::Vector3d& error_m,
+                                                    const Eigen::Vector3d& shift_m) {
+  SceneOptions so;
+  so.fruits = 30;
+  SyntheticScene scene = MakeScene(so);
+  scene.rig.body_from_camera.translation() += scene.rig.body_from_camera.linear() * error_m;
+  LocalizeOptions o = MaskOptions();
+  o.extrinsic_check.every_n_frames = 1;
+  o.extrinsic_check.min_masks = 100;
+  o.rig.camera_shift_x_m = shift_m.x();
+  o.rig.camera_shift_y_m = shift_m.y();
+  o.rig.camera_shift_z_m = shift_m.z();
+  auto localizer = SessionLocalizer::Create(o);
+  if (!localizer.ok()) return localizer.status();
+  ORCHARD_RETURN_IF_ERROR(testing::Feed(scene, localizer->get()));
+  return (*localizer)->Finish();
+}
+
 bool WarnsOfExtrinsic(const LocalizeSummary& s) {
   for (const std::string& w : s.warnings) {
-    if (w.find("extrinsic rotation looks off") != std::string::npos) return true;
+    if (w.find("LiDAR-camera extrinsic looks off") != std::string::npos) return true;
   }
   return false;
 }
@@ -122,6 +141,19 @@ TEST(SessionLocalizerTest, RigTurnUndoesARotatedCalibration) {
   EXPECT_FALSE(WarnsOfExtrinsic(turned->summary)) << turned->summary.extrinsic_check;
   EXPECT_LT(turned->extrinsic_check->best_turn_deg.norm(), 0.15) << turned->summary.extrinsic_check;
   EXPECT_GT(turned->extrinsic_check->score_stated, rotated->extrinsic_check->score_stated);
+}
+
+TEST(SessionLocalizerTest, RigShiftUndoesAShiftedCalibration) {
+  const Eigen::Vector3d error(0.03, 0.0, 0.0);
+  const absl::StatusOr<LocalizeResult> exact = RunWithShiftedCamera({0, 0, 0}, {0, 0, 0});
+  const absl::StatusOr<LocalizeResult> shifted = RunWithShiftedCamera(error, {0, 0, 0});
+  const absl::StatusOr<LocalizeResult> undone = RunWithShiftedCamera(error, -error);
+  ASSERT_TRUE(exact.ok() && shifted.ok() && undone.ok());
+  ASSERT_TRUE(exact->extrinsic_check && shifted->extrinsic_check && undone->extrinsic_check);
+  EXPECT_LT(shifted->extrinsic_check->score_stated, exact->extrinsic_check->score_stated - 0.05)
+      << shifted->summary.extrinsic_check;
+  EXPECT_NEAR(undone->extrinsic_check->score_stated, exact->extrinsic_check->score_stated, 0.005);
+  EXPECT_FALSE(WarnsOfExtrinsic(undone->summary)) << undone->summary.extrinsic_check;
 }
 
 TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmallMasks) {
