@@ -422,6 +422,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   const std::optional<fusion::ExtrinsicCheckResult> check =
       pass.early_check ? pass.early_check : pass.located.extrinsic_check;
   bool corrected_here = false;
+  std::optional<localize::LocalizeSummary> first_summary;  // a first pass that ran to its end
   if (options.extrinsic_check.correct && check && check->inconsistent) {
     CameraMove found;
     found << check->best_turn_deg, check->best_shift_m;
@@ -434,6 +435,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
                                            100.0 * pass.early_at, check->BriefReport())
                          : pass.located.summary.extrinsic_check;
     const double lo = std::min(pass.reached, 0.5);
+    if (!pass.early_check) first_summary = pass.located.summary;
     ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected.", lo, nullptr));
     warnings.push_back(absl::StrFormat(
         "the session was localized again with the camera turned by %s (extrinsic_check.correct; "
@@ -476,9 +478,15 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     bags_json.push_back(BagJson(b));
   }
   result.stage_seconds = ctx.FinishStages();
-  for (const auto& [stage, seconds] : located.summary.stage_seconds) {
-    if (stage.rfind("stream.", 0) == 0) result.stage_seconds.emplace_back(stage, seconds);
-  }
+  // The stream's sub-stages of each pass that finished, named as its stream stage is.
+  auto add_substages = [&](const localize::LocalizeSummary& s, const std::string& prefix) {
+    for (const auto& [stage, seconds] : s.stage_seconds) {
+      if (stage.rfind("stream.", 0) == 0)
+        result.stage_seconds.emplace_back(prefix + stage, seconds);
+    }
+  };
+  if (first_summary) add_substages(*first_summary, "");
+  add_substages(located.summary, corrected_here ? "corrected." : "");
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [stage, seconds] : result.stage_seconds) stages[stage] = seconds;
   for (const std::string& w : pass.sink_warnings) warnings.push_back(w);

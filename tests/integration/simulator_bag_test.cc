@@ -268,6 +268,10 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
     EXPECT_NE(result["localization"]["extrinsic_check"].get<std::string>().find("masks scored"),
               std::string::npos);
     EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream")) << result.dump();
+    EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream.fuse")) << result.dump();
+    // The first pass's sub-stages are there when it ran to its end.
+    EXPECT_EQ(result["stage_seconds"].contains("stream.fuse"), early_fraction == "0")
+        << result.dump();
     EXPECT_EQ(result["rig_extrinsic"]["turn_from"], "extrinsic check") << result.dump();
     EXPECT_EQ(result["rig_extrinsic"]["check"], "consistent") << result.dump();
   }
@@ -276,6 +280,7 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
   std::string err;
   const json next = UploadSession(out, truth["sessions"][1], "turned0.6", params, &err);
   EXPECT_FALSE(next["stage_seconds"].contains("corrected.stream")) << next.dump();
+  EXPECT_TRUE(next["stage_seconds"].contains("stream.fuse")) << next.dump();
   EXPECT_NE(err.find("from the start: the orchard's latest turn for this stated"),
             std::string::npos)
       << err;
