@@ -69,8 +69,10 @@ std::vector<ExtrinsicMaskSample> SampleMasks(const geometry::CameraModel& camera
     cv::bitwise_or(
         dst, in.mask(cv::Rect(box.x - in.box.x, box.y - in.box.y, box.width, box.height)), dst);
   }
+  constexpr double kFastWalkMps = 1.0;  // the time offset's reach assumes no faster camera
   const int shift = MaxShiftPx(camera, std::sqrt(3.0) * options.max_angle_deg * kDegToRad) +
-                    ShiftPx(camera, std::sqrt(3.0) * options.max_shift_m);
+                    ShiftPx(camera, std::sqrt(2.0) * options.max_shift_m +
+                                        kFastWalkMps * options.max_time_offset_s);
   const int pad = options.ring_px + shift;
   const cv::Mat ring_kernel = cv::getStructuringElement(
       cv::MORPH_ELLIPSE, cv::Size(2 * options.ring_px + 1, 2 * options.ring_px + 1));
@@ -161,17 +163,14 @@ double ContrastInPlace(const std::vector<float>& in, std::vector<float>* ring, d
          (static_cast<double>(in.size()) * static_cast<double>(ring->size()));
 }
 
-// The contrast of one mask with the camera moved by `turn` and `shift` (camera_stated_from_moved
-// = [turn | shift]).
-double ScoreTurn(const FloatCamera& camera, const ExtrinsicMaskSample& s,
-                 const Eigen::Matrix3f& turn, const Eigen::Vector3f& shift,
-                 const ExtrinsicCheckOptions& options, std::vector<float>* in,
-                 std::vector<float>* ring) {
+// The contrast of one mask with its points moved into the corrected camera: q = a p + b.
+double ScoreTurn(const FloatCamera& camera, const ExtrinsicMaskSample& s, const Eigen::Matrix3f& a,
+                 const Eigen::Vector3f& b, const ExtrinsicCheckOptions& options,
+                 std::vector<float>* in, std::vector<float>* ring) {
   in->clear();
   ring->clear();
-  const Eigen::Matrix3f moved_from_stated = turn.transpose();
   for (const Eigen::Vector3f& p : s.points) {
-    const Eigen::Vector3f q = moved_from_stated * (p - shift);
+    const Eigen::Vector3f q = a * p + b;
     int x = 0, y = 0;
     if (!PixelOf(camera, q, &x, &y)) continue;
     x -= s.area.x;
@@ -219,6 +218,15 @@ absl::Status ExtrinsicCheckOptions::Validate() const {
     return absl::InvalidArgumentError("shift_step_m_per_deg must be > 0");
   }
   if (!(warn_shift_m > 0.0)) return absl::InvalidArgumentError("warn_shift_m must be > 0");
+  if (!(max_time_offset_s >= 0.0 && max_time_offset_s <= 0.5)) {
+    return absl::InvalidArgumentError("max_time_offset_s must be in [0, 0.5]");
+  }
+  if (!(time_step_s_per_deg > 0.0)) {
+    return absl::InvalidArgumentError("time_step_s_per_deg must be > 0");
+  }
+  if (!(warn_time_offset_s > 0.0)) {
+    return absl::InvalidArgumentError("warn_time_offset_s must be > 0");
+  }
   if (!(min_z > 0.0)) return absl::InvalidArgumentError("min_z must be > 0");
   if (min_masks < 1) return absl::InvalidArgumentError("min_masks must be >= 1");
   return absl::OkStatus();
@@ -238,10 +246,12 @@ bool ExtrinsicCheck::Wants(int64_t frame_number) const {
 
 void ExtrinsicCheck::AddFrame(const geometry::CameraModel& camera, const CameraView& view,
                               const ProjectedPoints& projected, const PointCloudView& points,
-                              const std::vector<segmentation::Instance>& instances) {
+                              const std::vector<segmentation::Instance>& instances,
+                              const CameraMotion& motion) {
   if (!camera_) camera_ = camera;
   std::vector<ExtrinsicMaskSample> samples =
       SampleMasks(camera, view, projected, points, instances, options_);
+  for (ExtrinsicMaskSample& s : samples) s.motion = motion;
   const FloatCamera fcam = ToFloat(camera);
   std::vector<float> in, ring;
   bool kept = false;
@@ -271,13 +281,23 @@ void ExtrinsicCheck::Thin() {
   stride_ *= 2;
 }
 
-double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg, const Eigen::Vector3d& shift_m,
+double ExtrinsicCheck::Score(const ExtrinsicCorrection& correction,
                              std::vector<double>* per_block) const {
   if (masks_.empty() || !camera_) return 0.0;
-  const Eigen::Vector3d w = turn_deg * kDegToRad;
-  Eigen::Matrix3f turn = Eigen::Matrix3f::Identity();
-  if (w.norm() > 0.0) turn = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix().cast<float>();
-  const Eigen::Vector3f shift = shift_m.cast<float>();
+  const Eigen::Vector3d w = correction.turn_deg * kDegToRad;
+  Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
+  if (w.norm() > 0.0) turn = Eigen::AngleAxisd(w.norm(), w.normalized()).matrix();
+  const double dt = correction.time_offset_s;
+  // The true camera: stated(stamp - dt) x [turn | shift], stated(stamp - dt) = stated(stamp) x
+  // [exp(-w dt) | -v dt] to first order. A stated-frame point p is then
+  // turn^T (exp(w dt) (p + v dt) - shift) there.
+  auto affine = [&](const CameraMotion& m, Eigen::Matrix3f* a, Eigen::Vector3f* b) {
+    Eigen::Matrix3d back = Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d r = m.angular_velocity * dt;
+    if (r.norm() > 0.0) back = Eigen::AngleAxisd(r.norm(), r.normalized()).matrix();
+    *a = (turn.transpose() * back).cast<float>();
+    *b = (turn.transpose() * (back * (m.velocity * dt) - correction.shift_m)).cast<float>();
+  };
   const FloatCamera fcam = ToFloat(*camera_);
   std::vector<float> in, ring;
   const int blocks = (frames_ + options_.block_frames - 1) / options_.block_frames;
@@ -286,10 +306,13 @@ double ExtrinsicCheck::Score(const Eigen::Vector3d& turn_deg, const Eigen::Vecto
   double total = 0.0;
   int scored = 0;
   const int min_area = MinScoredArea();
+  Eigen::Matrix3f a;
+  Eigen::Vector3f b;
   for (const ExtrinsicMaskSample& s : masks_) {
     if (s.area_px < min_area) continue;
     ++scored;
-    const double v = std::max(0.0, ScoreTurn(fcam, s, turn, shift, options_, &in, &ring));
+    affine(s.motion, &a, &b);
+    const double v = std::max(0.0, ScoreTurn(fcam, s, a, b, options_, &in, &ring));
     total += v;
     sum[s.frame / options_.block_frames] += v;
     ++count[s.frame / options_.block_frames];
@@ -328,26 +351,38 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
   std::vector<double> stated_blocks;
   r.score_stated = Score(Eigen::Vector3d::Zero(), &stated_blocks);
   ++r.evaluations;
-  // Coordinates: the turn about x, y, z (degrees), then, with max_shift_m, the shift across the
-  // line of sight (metres). Along it a shift hardly moves a point, and the score drifts there:
-  // exact sessions preferred the camera 0.5-1 cm back, at up to 4.8 standard errors.
-  const int dims = options_.max_shift_m > 0.0 ? 5 : 3;
-  Eigen::Matrix<double, 6, 1> best = Eigen::Matrix<double, 6, 1>::Zero();
+  // Coordinates: the turn about x, y, z (degrees), with max_time_offset_s the time offset
+  // (seconds), with max_shift_m the shift across the line of sight (metres). Along it a shift
+  // hardly moves a point, and the score drifts there: exact sessions preferred the camera
+  // 0.5-1 cm back, at up to 4.8 standard errors.
+  using Vector6d = Eigen::Matrix<double, 6, 1>;  // turn x, y, z, time offset, shift x, y
+  std::vector<int> axes = {0, 1, 2};
+  if (options_.max_time_offset_s > 0.0) axes.push_back(3);
+  if (options_.max_shift_m > 0.0) axes.insert(axes.end(), {4, 5});
   const auto bound = [&](int axis) {
-    return axis < 3 ? options_.max_angle_deg : options_.max_shift_m;
+    return axis < 3 ? options_.max_angle_deg
+                    : (axis == 3 ? options_.max_time_offset_s : options_.max_shift_m);
   };
+  const auto per_deg = [&](int axis) {
+    return axis < 3 ? 1.0
+                    : (axis == 3 ? options_.time_step_s_per_deg : options_.shift_step_m_per_deg);
+  };
+  const auto correction = [](const Vector6d& x) {
+    return ExtrinsicCorrection{x.head<3>(), Eigen::Vector3d(x[4], x[5], 0.0), x[3]};
+  };
+  Vector6d best = Vector6d::Zero();
   double best_score = r.score_stated;
   for (double step = options_.initial_step_deg; step >= options_.final_step_deg * 0.999;
        step /= 2.0) {
     for (bool moved = true; moved;) {
       moved = false;
-      for (int axis = 0; axis < dims; ++axis) {
-        const double axis_step = axis < 3 ? step : step * options_.shift_step_m_per_deg;
+      for (int axis : axes) {
+        const double axis_step = step * per_deg(axis);
         for (double sign : {1.0, -1.0}) {
-          Eigen::Matrix<double, 6, 1> t = best;
+          Vector6d t = best;
           t[axis] = std::clamp(t[axis] + sign * axis_step, -bound(axis), bound(axis));
           if (t == best) continue;
-          const double v = Score(t.head<3>(), t.tail<3>());
+          const double v = Score(correction(t));
           ++r.evaluations;
           if (v > best_score) {
             best_score = v;
@@ -358,14 +393,16 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
       }
     }
   }
-  r.best_turn_deg = best.head<3>();
-  r.best_shift_m = best.tail<3>();
+  const ExtrinsicCorrection found = correction(best);
+  r.best_turn_deg = found.turn_deg;
+  r.best_shift_m = found.shift_m;
+  r.best_time_offset_s = found.time_offset_s;
   r.score_best = best_score;
-  for (int axis = 0; axis < dims; ++axis) {
+  for (int axis : axes) {
     if (std::abs(best[axis]) >= bound(axis)) r.at_search_limit = true;
   }
   std::vector<double> best_blocks;
-  Score(r.best_turn_deg, r.best_shift_m, &best_blocks);
+  Score(found, &best_blocks);
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (size_t b = 0; b < best_blocks.size(); ++b) {
@@ -394,7 +431,8 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
   r.checked = r.masks >= options_.min_masks;
   r.inconsistent = r.checked && r.z >= options_.min_z &&
                    (r.best_turn_deg.norm() >= options_.warn_angle_deg ||
-                    r.best_shift_m.norm() >= options_.warn_shift_m);
+                    r.best_shift_m.norm() >= options_.warn_shift_m ||
+                    std::abs(r.best_time_offset_s) >= options_.warn_time_offset_s);
   return r;
 }
 
@@ -411,6 +449,10 @@ std::string ExtrinsicCheckResult::BriefReport() const {
     absl::StrAppend(&s, absl::StrFormat("; with the camera shifted by (%+.1f, %+.1f, %+.1f) cm",
                                         100 * best_shift_m.x(), 100 * best_shift_m.y(),
                                         100 * best_shift_m.z()));
+  }
+  if (best_time_offset_s != 0.0) {
+    absl::StrAppend(&s, absl::StrFormat("; with the images stamped %+.1f ms after their exposure",
+                                        1000 * best_time_offset_s));
   }
   if (!checked) absl::StrAppend(&s, "; too few masks to judge");
   if (inconsistent) absl::StrAppend(&s, "; INCONSISTENT");

@@ -50,6 +50,11 @@ struct ExtrinsicCheckOptions {
   // apart.
   double max_shift_m = 0.0;
   double shift_step_m_per_deg = 0.025;
+  // The camera's time offset (image stamp minus exposure) is searched too, within
+  // +-max_time_offset_s (0: not), in steps of time_step_s_per_deg times the turn's step: each
+  // kept frame's camera is moved along its motion (AddFrame's `motion`) by that much time.
+  double max_time_offset_s = 0.05;
+  double time_step_s_per_deg = 0.05;
   int ring_px = 3;       // width of the ring around each mask
   int min_mask_px = 40;  // smaller masks are not kept
   // Of the kept masks only those at least as large as this quantile of their areas are scored:
@@ -68,7 +73,8 @@ struct ExtrinsicCheckOptions {
   // taken over blocks of block_frames consecutive kept frames, since neighbouring frames see
   // the same fruit.
   double warn_angle_deg = 0.3;
-  double warn_shift_m = 0.01;  // or the best shift at least this long
+  double warn_shift_m = 0.01;         // or the best shift at least this long
+  double warn_time_offset_s = 0.008;  // or the best time offset at least this long
   double min_z = 4.0;
   int min_masks = 200;
   int block_frames = 5;
@@ -88,6 +94,9 @@ struct ExtrinsicCheckResult {
   // With max_shift_m: the camera's shift along its x and y axes (metres; z is 0) with that
   // turn, the stated map_from_camera times [turn | shift].
   Eigen::Vector3d best_shift_m = Eigen::Vector3d::Zero();
+  // With max_time_offset_s: how much later than its exposure each image is stamped, on top of
+  // the offset in use (seconds).
+  double best_time_offset_s = 0.0;
   bool at_search_limit = false;  // some axis at its bound: the error may be larger
   double score_stated = 0.0;     // mean mask-ring contrast at the stated rotation
   double score_best = 0.0;       // at the best turn
@@ -100,6 +109,21 @@ struct ExtrinsicCheckResult {
   std::string BriefReport() const;
 };
 
+// How the camera moves at a frame, in its own axes: d/dt map_from_camera = map_from_camera x
+// [angular_velocity | velocity].
+struct CameraMotion {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // m/s
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // rad/s
+};
+
+// A candidate correction of the stated camera: map_from_camera(stamp - time_offset_s) x
+// [turn | shift].
+struct ExtrinsicCorrection {
+  Eigen::Vector3d turn_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d shift_m = Eigen::Vector3d::Zero();
+  double time_offset_s = 0.0;
+};
+
 // One kept mask: its class bitmap over the box padded by the ring and the search's largest
 // shift, and the LiDAR points that project there, in the stated camera frame.
 struct ExtrinsicMaskSample {
@@ -108,6 +132,7 @@ struct ExtrinsicMaskSample {
   cv::Rect area;    // image pixels covered by `classes`
   cv::Mat classes;  // CV_8UC1: 1 in the mask, 2 in its ring (outside every mask), 0 else
   std::vector<Eigen::Vector3f> points;
+  CameraMotion motion;  // of its frame
 };
 
 class ExtrinsicCheck {
@@ -121,7 +146,8 @@ class ExtrinsicCheck {
   // with view.map_from_camera^-1 (ProjectPoints).
   void AddFrame(const geometry::CameraModel& camera, const CameraView& view,
                 const ProjectedPoints& projected, const PointCloudView& points,
-                const std::vector<segmentation::Instance>& instances);
+                const std::vector<segmentation::Instance>& instances,
+                const CameraMotion& motion = {});
 
   // Searches the turn (coordinate search with halving steps from the stated rotation).
   ExtrinsicCheckResult Result() const;
@@ -129,10 +155,10 @@ class ExtrinsicCheck {
   // The mean contrast of the kept masks with the camera turned by `turn_deg`, and per block of
   // block_frames kept frames (-1 where a block has no mask).
   double Score(const Eigen::Vector3d& turn_deg, std::vector<double>* per_block = nullptr) const {
-    return Score(turn_deg, Eigen::Vector3d::Zero(), per_block);
+    return Score(ExtrinsicCorrection{turn_deg}, per_block);
   }
-  // The same with the camera also shifted by `shift_m` (its axes, after the turn).
-  double Score(const Eigen::Vector3d& turn_deg, const Eigen::Vector3d& shift_m,
+  // The same with the camera also shifted and its time offset changed.
+  double Score(const ExtrinsicCorrection& correction,
                std::vector<double>* per_block = nullptr) const;
 
   const std::vector<ExtrinsicMaskSample>& masks() const { return masks_; }

@@ -74,6 +74,9 @@ absl::Status LocalizeOptions::Validate() const {
       return absl::InvalidArgumentError("rig: camera_shift_*_m must be within +-0.2");
     }
   }
+  if (!(std::abs(rig.camera_time_offset_s) <= 1.0)) {
+    return absl::InvalidArgumentError("rig: camera_time_offset_s must be within +-1 s");
+  }
   if (!(small_fruit.max_session_diameter_m >= 0.0) || small_fruit.min_total_frames < 0 ||
       small_fruit.min_visible_frames < 0) {
     return absl::InvalidArgumentError(

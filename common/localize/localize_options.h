@@ -256,6 +256,9 @@ struct LocalizeOptions {
     double camera_shift_x_m = 0.0;
     double camera_shift_y_m = 0.0;
     double camera_shift_z_m = 0.0;
+    // Added to the calibration's camera time offset (image stamp minus exposure time): each
+    // image is placed on the walk at its stamp minus the sum.
+    double camera_time_offset_s = 0.0;
   } rig;
 
   absl::Status Validate() const;

@@ -52,6 +52,22 @@ class SessionLocalizer::Impl {
         tracker_(options_.tracking),
         extrinsic_check_(options_.extrinsic_check) {}
 
+  // The camera's velocity in its own axes at `t`, from the trajectory 50 ms either side.
+  fusion::CameraMotion CameraMotionAt(double t) const {
+    constexpr double kH = 0.05;
+    const geometry::Pose camera_from_map =
+        (trajectory_.AtClamped(t) * rig_->body_from_camera).inverse();
+    const geometry::Pose ahead =
+        camera_from_map * trajectory_.AtClamped(t + kH) * rig_->body_from_camera;
+    const geometry::Pose behind =
+        camera_from_map * trajectory_.AtClamped(t - kH) * rig_->body_from_camera;
+    const Eigen::AngleAxisd turn(behind.linear().transpose() * ahead.linear());
+    fusion::CameraMotion m;
+    m.velocity = (ahead.translation() - behind.translation()) / (2 * kH);
+    m.angular_velocity = turn.axis() * turn.angle() / (2 * kH);
+    return m;
+  }
+
   absl::Status SetRig(const RigState& rig) {
     ORCHARD_RETURN_IF_ERROR(rig.camera.Validate());
     rig_ = rig;
@@ -335,7 +351,8 @@ class SessionLocalizer::Impl {
     fuse_s_ += Seconds(t0);
     if (extrinsic_check_.Wants(summary_.frames_processed)) {
       t0 = Clock::now();
-      extrinsic_check_.AddFrame(rig_->camera, view, projected_, gathered_.view(), *instances);
+      extrinsic_check_.AddFrame(rig_->camera, view, projected_, gathered_.view(), *instances,
+                                CameraMotionAt(t));
       extrinsic_s_ += Seconds(t0);
     }
     summary_.detections += static_cast<int64_t>(observations.size());
@@ -357,17 +374,21 @@ class SessionLocalizer::Impl {
     if (!r.inconsistent) return;
     const Eigen::Vector3d& t = r.best_turn_deg;
     const Eigen::Vector3d s = 100.0 * r.best_shift_m;
+    const double ms = 1000.0 * r.best_time_offset_s;
     summary_.warnings.push_back(absl::StrFormat(
-        "the LiDAR-camera extrinsic looks off by about %.2f deg%s%s: the masks fit the "
+        "the LiDAR-camera extrinsic looks off by about %.2f deg%s%s%s: the masks fit the "
         "LiDAR depth best with the camera turned by (%+.2f, %+.2f, %+.2f) deg about its x, y, z "
-        "axes%s (mask-ring depth contrast %.3f stated, %.3f turned, %.1f standard errors, "
+        "axes%s%s (mask-ring depth contrast %.3f stated, %.3f turned, %.1f standard errors, "
         "%d masks in %d frames); check the calibration (camera frame, /tf_static or "
         "calibration file)",
         t.norm(), s.norm() > 0.0 ? absl::StrFormat(" and %.1f cm", s.norm()) : "",
+        ms != 0.0 ? absl::StrFormat(" and %.0f ms", std::abs(ms)) : "",
         r.at_search_limit ? " or more" : "", t.x(), t.y(), t.z(),
         s.norm() > 0.0 ? absl::StrFormat(" and shifted by (%+.1f, %+.1f, %+.1f) cm along them",
                                          s.x(), s.y(), s.z())
                        : "",
+        ms != 0.0 ? absl::StrFormat(", and the images stamped %+.1f ms after their exposure", ms)
+                  : "",
         r.score_stated, r.score_best, r.z, r.masks, r.frames));
   }
 

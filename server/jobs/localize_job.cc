@@ -183,7 +183,8 @@ nlohmann::json StreamJson(const bag::StreamStats& s) {
 CameraMove MoveOf(const localize::LocalizeOptions& o) {
   CameraMove m;
   m << o.rig.camera_turn_x_deg, o.rig.camera_turn_y_deg, o.rig.camera_turn_z_deg,
-      o.rig.camera_shift_x_m, o.rig.camera_shift_y_m, o.rig.camera_shift_z_m;
+      o.rig.camera_shift_x_m, o.rig.camera_shift_y_m, o.rig.camera_shift_z_m,
+      o.rig.camera_time_offset_s;
   return m;
 }
 
@@ -194,6 +195,7 @@ localize::LocalizeOptions WithMove(localize::LocalizeOptions o, const CameraMove
   o.rig.camera_shift_x_m = m[3];
   o.rig.camera_shift_y_m = m[4];
   o.rig.camera_shift_z_m = m[5];
+  o.rig.camera_time_offset_s = m[6];
   return o;
 }
 
@@ -206,9 +208,13 @@ localize::LocalizeOptions WithTurn(localize::LocalizeOptions o, const RigTurnDon
 std::string DescribeMove(const CameraMove& m) {
   std::string s =
       absl::StrFormat("(%+.2f, %+.2f, %+.2f) deg about its x, y, z axes", m[0], m[1], m[2]);
-  if (m.tail<3>().norm() > 0.0) {
+  if (m.segment<3>(3).norm() > 0.0) {
     absl::StrAppend(&s, absl::StrFormat(" and shifted by (%+.1f, %+.1f, %+.1f) cm along them",
                                         100 * m[3], 100 * m[4], 100 * m[5]));
+  }
+  if (m[6] != 0.0) {
+    absl::StrAppend(&s,
+                    absl::StrFormat(", its images taken %.1f ms before their stamps", 1000 * m[6]));
   }
   return s;
 }
@@ -369,8 +375,9 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     sink_ptr = &sink;
     bag::StreamOptions stream_options;
     stream_options.require_masks = pass_options.segmentation.backend == "masks";
-    if (config.calibration)
-      stream_options.camera_time_offset_s = config.calibration->camera_time_offset_s;
+    stream_options.camera_time_offset_s =
+        (config.calibration ? config.calibration->camera_time_offset_s : 0.0) +
+        pass_options.rig.camera_time_offset_s;
     // Decoding on this thread, the pipeline on the sink's: the two overlap.
     AsyncSink async(&sink, 32);
     absl::Status streamed = bag::StreamSession(paths, profile, stream_options, async, &pass.stats);
@@ -425,7 +432,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   std::optional<localize::LocalizeSummary> first_summary;  // a first pass that ran to its end
   if (options.extrinsic_check.correct && check && check->inconsistent) {
     CameraMove found;
-    found << check->best_turn_deg, check->best_shift_m;
+    found << check->best_turn_deg, check->best_shift_m, check->best_time_offset_s;
     localize::LocalizeOptions corrected = WithMove(options, MoveOf(options) + found);
     corrected.extrinsic_check.correct = false;
     spdlog::info("job J{} session S{}: localizing again with the camera turned by {} more",
@@ -439,7 +446,8 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected.", lo, nullptr));
     warnings.push_back(absl::StrFormat(
         "the session was localized again with the camera turned by %s (extrinsic_check.correct; "
-        "parameters rig.camera_turn_*_deg, rig.camera_shift_*_m)%s; the first pass's check: %s",
+        "parameters rig.camera_turn_*_deg, rig.camera_shift_*_m, rig.camera_time_offset_s)%s; the "
+        "first pass's check: %s",
         DescribeMove(MoveOf(corrected)),
         borrowed ? absl::StrCat(", starting from the turn of ", borrowed_from) : "", first_report));
     options = corrected;
@@ -455,7 +463,8 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   if (pass.stated_body_from_camera)
     rig_turn.stated_body_from_camera = *pass.stated_body_from_camera;
   rig_turn.turn_deg = MoveOf(options).head<3>();
-  rig_turn.shift_m = MoveOf(options).tail<3>();
+  rig_turn.shift_m = MoveOf(options).segment<3>(3);
+  rig_turn.time_offset_s = MoveOf(options)[6];
   rig_turn.turn_from = corrected_here ? "extrinsic check"
                        : borrowed     ? absl::StrCat("job J", borrowed->job_id)
                        : user_turn    ? "parameters"

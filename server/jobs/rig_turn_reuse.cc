@@ -16,6 +16,7 @@ nlohmann::json RigTurnJson(const RigTurnRecord& r) {
        {{"translation_m", {t.x(), t.y(), t.z()}}, {"rotation_wxyz", {q.w(), q.x(), q.y(), q.z()}}}},
       {"camera_turn_deg", {r.turn_deg.x(), r.turn_deg.y(), r.turn_deg.z()}},
       {"camera_shift_m", {r.shift_m.x(), r.shift_m.y(), r.shift_m.z()}},
+      {"camera_time_offset_s", r.time_offset_s},
       {"turn_from", r.turn_from},
       {"check", r.check}};
 }
@@ -41,6 +42,10 @@ std::optional<RigTurnRecord> ParseRigTurn(const nlohmann::json& job_result) {
       r.shift_m = Eigen::Vector3d(shift[0], shift[1], shift[2]);
       if (!r.shift_m.allFinite() || r.shift_m.cwiseAbs().maxCoeff() > 0.2) return std::nullopt;
     }
+    if (j.contains("camera_time_offset_s")) {
+      r.time_offset_s = j["camera_time_offset_s"].get<double>();
+      if (!(std::abs(r.time_offset_s) <= 1.0)) return std::nullopt;
+    }
     r.turn_from = j.at("turn_from").get<std::string>();
     r.check = j.at("check").get<std::string>();
     if (!r.turn_deg.allFinite() || r.turn_deg.cwiseAbs().maxCoeff() > 5.0) return std::nullopt;
@@ -52,7 +57,7 @@ std::optional<RigTurnRecord> ParseRigTurn(const nlohmann::json& job_result) {
 
 CameraMove MoveOf(const RigTurnRecord& r) {
   CameraMove m;
-  m << r.turn_deg, r.shift_m;
+  m << r.turn_deg, r.shift_m, r.time_offset_s;
   return m;
 }
 

@@ -22,12 +22,14 @@ struct RigTurnRecord {
   geometry::Pose stated_body_from_camera = geometry::Pose::Identity();
   Eigen::Vector3d turn_deg = Eigen::Vector3d::Zero();  // rig.camera_turn_{x,y,z}_deg
   Eigen::Vector3d shift_m = Eigen::Vector3d::Zero();   // rig.camera_shift_{x,y,z}_m
+  double time_offset_s = 0.0;                          // rig.camera_time_offset_s
   std::string turn_from = "none";  // "none", "parameters", "extrinsic check", "job J<id>"
   std::string check = "off";       // the last pass's check: consistent / inconsistent / ...
 };
 
-// A camera turn and shift as one vector: (turn x, y, z in degrees, shift x, y, z in metres).
-using CameraMove = Eigen::Matrix<double, 6, 1>;
+// A camera turn, shift and time offset as one vector: (turn x, y, z in degrees, shift x, y, z
+// in metres, time offset in seconds).
+using CameraMove = Eigen::Matrix<double, 7, 1>;
 CameraMove MoveOf(const RigTurnRecord& r);
 
 // A confirmed turn of an earlier job.

@@ -45,7 +45,8 @@ job = json.load(open(sys.argv[1]))
 job = job.get("job", job)
 r = job.get("result", {})
 st = r.get("stage_seconds", {})
-wall = sum(v for k, v in st.items() if not k.startswith("stream."))
+# Sub-stages ("stream.fuse", "corrected.stream.fuse") are parts of their stream stage.
+wall = sum(v for k, v in st.items() if not k.startswith(("stream.", "corrected.stream.")))
 dur = r.get("duration_s", 0)
 loc = r.get("localization", {})
 print(f"{job.get('name', job.get('id', ''))}: state {job.get('state')}, job {wall:.1f} s for "

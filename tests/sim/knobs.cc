@@ -93,6 +93,7 @@ const std::vector<KnobInfo>& KnobTable() {
       KNOB(gps_origin_alt_m, "m", "altitude of the world origin"),
       KNOB(calib_rotation_error_deg, "deg", "error of the published extrinsic rotation"),
       KNOB(calib_translation_error_m, "m", "error of the published extrinsic translation"),
+      KNOB(camera_stamp_offset_s, "s", "image stamps minus exposure times (calibration: 0)"),
       KNOB(gt_visible_fraction_min, "fraction", "visible part for a frame to count"),
       KNOB(gt_min_visible_px, "px", "visible pixels for a frame to count"),
       KNOB(gt_min_frames, "frames", "counted frames for a fruit to be observable"),
@@ -125,6 +126,9 @@ absl::Status SimKnobs::Validate() const {
   }
   if (lane_distance_m < canopy_radius_m + 0.3) {
     return absl::InvalidArgumentError("lane_distance_m must clear the canopy by 0.3 m");
+  }
+  if (std::abs(camera_stamp_offset_s) > 1.0) {
+    return absl::InvalidArgumentError("camera_stamp_offset_s must be within +-1 s");
   }
   for (const double fraction :
        {cluster_fraction, interior_fraction, drop_rate, appear_rate, mask_miss_rate,

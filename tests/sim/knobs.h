@@ -98,6 +98,7 @@ struct SimKnobs {
   double gps_origin_alt_m = 110.0;
   double calib_rotation_error_deg = 0.0;
   double calib_translation_error_m = 0.0;
+  double camera_stamp_offset_s = 0.0;  // image stamp minus true exposure; calibration says 0
   // Ground truth.
   double gt_visible_fraction_min = 0.3;
   double gt_min_visible_px = 6;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 
@@ -455,6 +456,50 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
   EXPECT_EQ(image_stamps, mask_stamps);
   EXPECT_GT(image_stamps.size(), 10u);
   bag.close();
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+}
+
+// An unsynchronised camera: its messages are stamped later than their exposure, nothing else
+// moves.
+TEST(OrchardSimBinaryTest, CameraStampOffsetDelaysTheCameraMessagesOnly) {
+  const std::string knobs =
+      "--scenario tiny --seed 5 --set sessions=1 --set trees_per_row=2 --set camera_scale=0.1 "
+      "--set walk_speed_mps=1.6 --set lidar_columns=512 --set lidar_rate_hz=5";
+  const std::string a = TempDir("stamp0");
+  const std::string b = TempDir("stamp30");
+  ASSERT_EQ(RunSim(knobs + " --out " + a), 0);
+  ASSERT_EQ(RunSim(knobs + " --set camera_stamp_offset_s=0.03 --out " + b), 0);
+  auto stamps = [](const std::string& dir) {
+    std::map<std::string, std::vector<double>> out;
+    rosbag::Bag bag(dir + "/session_0_2024-08-13.bag", rosbag::bagmode::Read);  // one session
+    for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+      if (m.getTopic() == "/spinnaker/image_raw" || m.getTopic() == "/fruit_masks") {
+        out[m.getTopic()].push_back(m.instantiate<sensor_msgs::Image>()->header.stamp.toSec());
+      } else if (m.getTopic() == "/spinnaker/camera_info") {
+        out[m.getTopic()].push_back(m.instantiate<sensor_msgs::CameraInfo>()->header.stamp.toSec());
+      } else if (m.getTopic() == "/ouster/points") {
+        out[m.getTopic()].push_back(
+            m.instantiate<sensor_msgs::PointCloud2>()->header.stamp.toSec());
+      }
+    }
+    return out;
+  };
+  const auto sa = stamps(a), sb = stamps(b);
+  for (const std::string topic :
+       {"/spinnaker/image_raw", "/fruit_masks", "/spinnaker/camera_info", "/ouster/points"}) {
+    SCOPED_TRACE(topic);
+    ASSERT_EQ(sa.at(topic).size(), sb.at(topic).size());
+    ASSERT_GT(sa.at(topic).size(), 10u);
+    const double offset = topic == "/ouster/points" ? 0.0 : 0.03;
+    for (size_t i = 0; i < sa.at(topic).size(); ++i) {
+      EXPECT_NEAR(sb.at(topic)[i] - sa.at(topic)[i], offset, 1e-6) << i;
+    }
+  }
+  EXPECT_EQ(SimKnobs{}.camera_stamp_offset_s, 0.0);
+  SimKnobs bad;
+  bad.camera_stamp_offset_s = 2.0;
+  EXPECT_FALSE(bad.Validate().ok());
   std::filesystem::remove_all(a);
   std::filesystem::remove_all(b);
 }

@@ -249,12 +249,13 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
               if (view.visible_px >= knobs.mask_min_area_px) ++frames_detectable[view.fruit];
             }
           }
-          bag.WriteImage(stamp, frame.rgb, knobs.camera_bayer > 0);
-          bag.WriteCameraInfo(stamp, camera);
+          const double image_stamp = stamp + knobs.camera_stamp_offset_s;
+          bag.WriteImage(image_stamp, frame.rgb, knobs.camera_bayer > 0);
+          bag.WriteCameraInfo(image_stamp, camera);
           cv::Mat mask_labels;
           if (knobs.masks > 0) {
             FruitMasks masks = MakeFruitMasks(frame, model, knobs, typical_radius_px, key);
-            bag.WriteMasks(stamp, masks.labels);
+            bag.WriteMasks(image_stamp, masks.labels);
             mask_labels = masks.labels;
           }
           if (s == options.frames_session && !options.frames_dir.empty()) {

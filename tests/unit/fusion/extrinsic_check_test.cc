@@ -167,6 +167,7 @@ TEST(ExtrinsicCheckTest, FindsTheTurnThatUndoesARotatedCalibration) {
 TEST(ExtrinsicCheckTest, FindsTheShiftOfAShiftedCamera) {
   const Eigen::Vector3d error(0.02, -0.01, 0.0);
   ExtrinsicCheckOptions o = SceneOptions();
+  o.max_time_offset_s = 0.0;  // the scenes do not move
   const ExtrinsicCheckResult turned = Check(Eigen::Matrix3d::Identity(), 10, o, error);
   o.max_shift_m = 0.04;
   const ExtrinsicCheckResult moved = Check(Eigen::Matrix3d::Identity(), 10, o, error);
@@ -195,6 +196,44 @@ TEST(ExtrinsicCheckTest, FindsTheShiftOfAShiftedCamera) {
   }
   EXPECT_NEAR(moved.best_shift_m.x(), -0.02, 0.008) << moved.BriefReport();
   EXPECT_NEAR(moved.best_shift_m.y(), 0.01, 0.008) << moved.BriefReport();
+}
+
+// A moving camera whose images are stamped `late_s` after their exposure: at the stamp it has
+// moved on by its velocity times that. The velocity changes from frame to frame, so no one turn
+// or shift fits every frame.
+ExtrinsicCheckResult CheckMovingCamera(double late_s, const ExtrinsicCheckOptions& options) {
+  const geometry::CameraModel camera = testing::DistortedCamera();
+  std::mt19937 rng(11);
+  ExtrinsicCheck check(options);
+  for (int f = 0; f < 12; ++f) {
+    const Scene scene = MakeScene(camera, rng);
+    CameraMotion motion;
+    motion.velocity = Eigen::Vector3d(0.0, f % 2 == 0 ? 1.2 : -0.4, 0.0);
+    CameraView view;
+    view.frame = f;
+    view.map_from_camera.translation() = motion.velocity * late_s;
+    const ProjectedPoints projected = ProjectPoints(camera, view.map_from_camera.inverse(),
+                                                    scene.points.view(), ProjectionOptions{});
+    check.AddFrame(camera, view, projected, scene.points.view(), scene.masks, motion);
+  }
+  return check.Result();
+}
+
+TEST(ExtrinsicCheckTest, FindsTheTimeOffsetOfALateCamera) {
+  ExtrinsicCheckOptions o = SceneOptions();
+  o.max_time_offset_s = 0.0;
+  const ExtrinsicCheckResult turned = CheckMovingCamera(0.03, o);
+  o.max_time_offset_s = 0.05;
+  const ExtrinsicCheckResult timed = CheckMovingCamera(0.03, o);
+  EXPECT_TRUE(timed.inconsistent) << timed.BriefReport();
+  EXPECT_NEAR(timed.best_time_offset_s, 0.03, 0.005) << timed.BriefReport();
+  EXPECT_LT(timed.best_turn_deg.norm(), 0.15) << timed.BriefReport();
+  EXPECT_GT(timed.score_best, turned.score_best + 0.02) << turned.BriefReport();
+  EXPECT_EQ(turned.best_time_offset_s, 0.0);
+  // Stamped on time: nothing found.
+  const ExtrinsicCheckResult exact = CheckMovingCamera(0.0, o);
+  EXPECT_FALSE(exact.inconsistent) << exact.BriefReport();
+  EXPECT_LT(std::abs(exact.best_time_offset_s), 0.004) << exact.BriefReport();
 }
 
 TEST(ExtrinsicCheckTest, SmallErrorIsReportedButNotWarned) {
@@ -294,6 +333,12 @@ TEST(ExtrinsicCheckOptionsTest, ValidateRejectsBadValues) {
   EXPECT_FALSE(o.Validate().ok());
   o = {};
   o.warn_shift_m = 0.0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.max_time_offset_s = 1.0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.warn_time_offset_s = 0.0;
   EXPECT_FALSE(o.Validate().ok());
 }
 
