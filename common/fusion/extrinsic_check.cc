@@ -393,29 +393,72 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
       }
     }
   }
-  const ExtrinsicCorrection found = correction(best);
-  r.best_turn_deg = found.turn_deg;
-  r.best_shift_m = found.shift_m;
-  r.best_time_offset_s = found.time_offset_s;
-  r.score_best = best_score;
-  for (int axis : axes) {
-    if (std::abs(best[axis]) >= bound(axis)) r.at_search_limit = true;
-  }
-  std::vector<double> best_blocks;
-  Score(found, &best_blocks);
-  double sum = 0.0, sum2 = 0.0;
-  int n = 0;
-  for (size_t b = 0; b < best_blocks.size(); ++b) {
-    if (stated_blocks[b] < 0.0) continue;
-    const double d = best_blocks[b] - stated_blocks[b];
-    sum += d;
-    sum2 += d * d;
-    ++n;
-  }
-  if (n >= 2) {
-    const double mu = sum / n;
-    const double var = std::max(0.0, (sum2 - n * mu * mu) / (n - 1.0));
-    r.z = var > 0.0 ? mu / std::sqrt(var / n) : (mu > 0.0 ? 1e9 : 0.0);
+  // The best point's fields, its gain in standard errors over blocks, and the verdict.
+  auto conclude = [&]() {
+    const ExtrinsicCorrection found = correction(best);
+    r.best_turn_deg = found.turn_deg;
+    r.best_shift_m = found.shift_m;
+    r.best_time_offset_s = found.time_offset_s;
+    r.score_best = best_score;
+    r.at_search_limit = false;
+    for (int axis : axes) {
+      if (std::abs(best[axis]) >= bound(axis)) r.at_search_limit = true;
+    }
+    std::vector<double> best_blocks;
+    Score(found, &best_blocks);
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (size_t b = 0; b < best_blocks.size(); ++b) {
+      if (stated_blocks[b] < 0.0) continue;
+      const double d = best_blocks[b] - stated_blocks[b];
+      sum += d;
+      sum2 += d * d;
+      ++n;
+    }
+    r.z = 0.0;
+    if (n >= 2) {
+      const double mu = sum / n;
+      const double var = std::max(0.0, (sum2 - n * mu * mu) / (n - 1.0));
+      r.z = var > 0.0 ? mu / std::sqrt(var / n) : (mu > 0.0 ? 1e9 : 0.0);
+    }
+    r.checked = r.masks >= options_.min_masks;
+    r.inconsistent = r.checked && r.z >= options_.min_z &&
+                     (r.best_turn_deg.norm() >= options_.warn_angle_deg ||
+                      r.best_shift_m.norm() >= options_.warn_shift_m ||
+                      std::abs(r.best_time_offset_s) >= options_.warn_time_offset_s);
+  };
+  conclude();
+  // Along a ridge (a turn against the time offset or the shift) each coordinate alone scores
+  // lower. When the check warns, each turn axis is also moved together with each of the other
+  // coordinates, at the final step and its double, while that gains; then it is judged again.
+  if (options_.ridge_moves && r.inconsistent) {
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (double step : {2.0 * options_.final_step_deg, options_.final_step_deg}) {
+        for (size_t i = 0; i < axes.size(); ++i) {
+          for (size_t j = i + 1; j < axes.size(); ++j) {
+            if (axes[i] >= 3 || axes[j] < 3) continue;  // a turn against an offset or shift
+            for (double si : {1.0, -1.0}) {
+              for (double sj : {1.0, -1.0}) {
+                Vector6d t = best;
+                const int a = axes[i], b = axes[j];
+                t[a] = std::clamp(t[a] + si * step * per_deg(a), -bound(a), bound(a));
+                t[b] = std::clamp(t[b] + sj * step * per_deg(b), -bound(b), bound(b));
+                if (t == best) continue;
+                const double v = Score(correction(t));
+                ++r.evaluations;
+                if (v > best_score) {
+                  best_score = v;
+                  best = t;
+                  moved = true;
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+    conclude();
   }
   if (options_.profile_step_deg > 0.0) {
     const int n = static_cast<int>(std::floor(options_.max_angle_deg / options_.profile_step_deg));
@@ -428,11 +471,6 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
       }
     }
   }
-  r.checked = r.masks >= options_.min_masks;
-  r.inconsistent = r.checked && r.z >= options_.min_z &&
-                   (r.best_turn_deg.norm() >= options_.warn_angle_deg ||
-                    r.best_shift_m.norm() >= options_.warn_shift_m ||
-                    std::abs(r.best_time_offset_s) >= options_.warn_time_offset_s);
   return r;
 }
 

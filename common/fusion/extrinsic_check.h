@@ -55,6 +55,9 @@ struct ExtrinsicCheckOptions {
   // kept frame's camera is moved along its motion (AddFrame's `motion`) by that much time.
   double max_time_offset_s = 0.05;
   double time_step_s_per_deg = 0.05;
+  // After the coordinate search, when it moved off the stated pose: pairs of coordinates moved
+  // together too, so the search can follow a ridge where one coordinate makes up for another.
+  bool ridge_moves = true;
   int ring_px = 3;       // width of the ring around each mask
   int min_mask_px = 40;  // smaller masks are not kept
   // Of the kept masks only those at least as large as this quantile of their areas are scored:

@@ -118,6 +118,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"extrinsic_check.max_time_offset_s", &o.extrinsic_check.max_time_offset_s},
       {"extrinsic_check.time_step_s_per_deg", &o.extrinsic_check.time_step_s_per_deg},
       {"extrinsic_check.warn_time_offset_s", &o.extrinsic_check.warn_time_offset_s},
+      {"extrinsic_check.ridge_moves", &o.extrinsic_check.ridge_moves},
       {"extrinsic_check.ring_px", &o.extrinsic_check.ring_px},
       {"extrinsic_check.min_mask_px", &o.extrinsic_check.min_mask_px},
       {"extrinsic_check.min_area_quantile", &o.extrinsic_check.min_area_quantile},

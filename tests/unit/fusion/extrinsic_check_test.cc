@@ -230,10 +230,17 @@ TEST(ExtrinsicCheckTest, FindsTheTimeOffsetOfALateCamera) {
   EXPECT_LT(timed.best_turn_deg.norm(), 0.15) << timed.BriefReport();
   EXPECT_GT(timed.score_best, turned.score_best + 0.02) << turned.BriefReport();
   EXPECT_EQ(turned.best_time_offset_s, 0.0);
-  // Stamped on time: nothing found.
+  // Stamped on time: nothing found, and no moves along a ridge tried.
   const ExtrinsicCheckResult exact = CheckMovingCamera(0.0, o);
   EXPECT_FALSE(exact.inconsistent) << exact.BriefReport();
   EXPECT_LT(std::abs(exact.best_time_offset_s), 0.004) << exact.BriefReport();
+  ExtrinsicCheckOptions no_ridge = o;
+  no_ridge.ridge_moves = false;
+  EXPECT_EQ(CheckMovingCamera(0.0, no_ridge).evaluations, exact.evaluations);
+  // Late: the ridge moves run, and end no worse.
+  const ExtrinsicCheckResult coordinates_only = CheckMovingCamera(0.03, no_ridge);
+  EXPECT_GT(timed.evaluations, coordinates_only.evaluations);
+  EXPECT_GE(timed.score_best, coordinates_only.score_best);
 }
 
 TEST(ExtrinsicCheckTest, SmallErrorIsReportedButNotWarned) {
