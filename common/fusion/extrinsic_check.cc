@@ -372,6 +372,16 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
   };
   Vector6d best = Vector6d::Zero();
   double best_score = r.score_stated;
+  // Scores `t` and keeps it when it beats the best so far.
+  auto try_point = [&](const Vector6d& t) {
+    if (t == best) return false;
+    const double v = Score(correction(t));
+    ++r.evaluations;
+    if (v <= best_score) return false;
+    best_score = v;
+    best = t;
+    return true;
+  };
   for (double step = options_.initial_step_deg; step >= options_.final_step_deg * 0.999;
        step /= 2.0) {
     for (bool moved = true; moved;) {
@@ -381,14 +391,7 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
         for (double sign : {1.0, -1.0}) {
           Vector6d t = best;
           t[axis] = std::clamp(t[axis] + sign * axis_step, -bound(axis), bound(axis));
-          if (t == best) continue;
-          const double v = Score(correction(t));
-          ++r.evaluations;
-          if (v > best_score) {
-            best_score = v;
-            best = t;
-            moved = true;
-          }
+          moved |= try_point(t);
         }
       }
     }
@@ -444,14 +447,7 @@ ExtrinsicCheckResult ExtrinsicCheck::Result() const {
                 const int a = axes[i], b = axes[j];
                 t[a] = std::clamp(t[a] + si * step * per_deg(a), -bound(a), bound(a));
                 t[b] = std::clamp(t[b] + sj * step * per_deg(b), -bound(b), bound(b));
-                if (t == best) continue;
-                const double v = Score(correction(t));
-                ++r.evaluations;
-                if (v > best_score) {
-                  best_score = v;
-                  best = t;
-                  moved = true;
-                }
+                moved |= try_point(t);
               }
             }
           }
