@@ -200,7 +200,7 @@ localize::LocalizeOptions WithMove(localize::LocalizeOptions o, const CameraMove
 }
 
 // The options with a donor's move (unchanged without one).
-localize::LocalizeOptions WithTurn(localize::LocalizeOptions o, const RigTurnDonor* donor) {
+localize::LocalizeOptions WithDonorMove(localize::LocalizeOptions o, const RigTurnDonor* donor) {
   return donor ? WithMove(std::move(o), MoveOf(donor->record)) : o;
 }
 
@@ -408,7 +408,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   const bool user_turn = MoveOf(options).norm() > 0.0;
   const RigTurnDonor* borrowed = nullptr;
   if (!donors.empty() && MoveOf(donors.front().record).norm() > 0.0) borrowed = &donors.front();
-  ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(WithTurn(options, borrowed), layout, "", 0.05,
+  ORCHARD_ASSIGN_OR_RETURN(Pass pass, run_pass(WithDonorMove(options, borrowed), layout, "", 0.05,
                                                donors.empty() ? nullptr : &donors));
   if (pass.restart) {
     if (borrowed) {
@@ -420,9 +420,9 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     borrowed =
         pass.rematched && MoveOf(pass.rematched->record).norm() > 0.0 ? pass.rematched : nullptr;
     ORCHARD_ASSIGN_OR_RETURN(pass,
-                             run_pass(WithTurn(options, borrowed), layout, "", 0.05, nullptr));
+                             run_pass(WithDonorMove(options, borrowed), layout, "", 0.05, nullptr));
   }
-  options = WithTurn(options, borrowed);
+  options = WithDonorMove(options, borrowed);
   const std::string borrowed_from =
       borrowed ? absl::StrFormat("job J%d (session S%d)", borrowed->job_id, borrowed->session_id)
                : "";

@@ -70,45 +70,48 @@ TEST(SessionLocalizerTest, CountsLocatesAndSizesEverySphere) {
   EXPECT_NEAR(result->summary.walk_speed_mps, SceneOptions{}.speed_mps, 0.01);
 }
 
-// The stated camera rotation off by `error_deg` about a fixed axis; the scene is rendered with
-// the true one.
-absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg,
-                                                     const Eigen::Vector3d& turn_deg = {0, 0, 0}) {
+// The synthetic scene localized with the camera's rig adjusted by `rig`, the stated camera
+// having been moved by `stated_error` (its own axes) from the true one it is rendered with.
+absl::StatusOr<LocalizeResult> RunWithStatedCamera(const geometry::Pose& stated_error,
+                                                   const LocalizeOptions::RigAdjustment& rig) {
   SceneOptions so;
   so.fruits = 30;
   SyntheticScene scene = MakeScene(so);
-  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
-  scene.rig.body_from_camera.linear() = scene.rig.body_from_camera.linear() *
-                                        Eigen::AngleAxisd(error_deg * M_PI / 180.0, axis).matrix();
+  scene.rig.body_from_camera = scene.rig.body_from_camera * stated_error;
   LocalizeOptions o = MaskOptions();
   o.extrinsic_check.every_n_frames = 1;
   o.extrinsic_check.min_masks = 100;
-  o.rig.camera_turn_x_deg = turn_deg.x();
-  o.rig.camera_turn_y_deg = turn_deg.y();
-  o.rig.camera_turn_z_deg = turn_deg.z();
+  o.rig = rig;
   auto localizer = SessionLocalizer::Create(o);
   if (!localizer.ok()) return localizer.status();
   ORCHARD_RETURN_IF_ERROR(testing::Feed(scene, localizer->get()));
   return (*localizer)->Finish();
 }
 
-// The stated camera `error_m` off along its own axes, corrected by rig.camera_shift_*_m.
+// The stated camera rotation off by `error_deg` about a fixed axis, turned by `turn_deg`.
+absl::StatusOr<LocalizeResult> RunWithExtrinsicError(double error_deg,
+                                                     const Eigen::Vector3d& turn_deg = {0, 0, 0}) {
+  geometry::Pose error = geometry::Pose::Identity();
+  error.linear() =
+      Eigen::AngleAxisd(error_deg * M_PI / 180.0, Eigen::Vector3d(1.0, 1.0, 0.0).normalized())
+          .matrix();
+  LocalizeOptions::RigAdjustment rig;
+  rig.camera_turn_x_deg = turn_deg.x();
+  rig.camera_turn_y_deg = turn_deg.y();
+  rig.camera_turn_z_deg = turn_deg.z();
+  return RunWithStatedCamera(error, rig);
+}
+
+// The stated camera `error_m` off along its own axes, shifted by `shift_m`.
 absl::StatusOr<LocalizeResult> RunWithShiftedCamera(const Eigen::Vector3d& error_m,
                                                     const Eigen::Vector3d& shift_m) {
-  SceneOptions so;
-  so.fruits = 30;
-  SyntheticScene scene = MakeScene(so);
-  scene.rig.body_from_camera.translation() += scene.rig.body_from_camera.linear() * error_m;
-  LocalizeOptions o = MaskOptions();
-  o.extrinsic_check.every_n_frames = 1;
-  o.extrinsic_check.min_masks = 100;
-  o.rig.camera_shift_x_m = shift_m.x();
-  o.rig.camera_shift_y_m = shift_m.y();
-  o.rig.camera_shift_z_m = shift_m.z();
-  auto localizer = SessionLocalizer::Create(o);
-  if (!localizer.ok()) return localizer.status();
-  ORCHARD_RETURN_IF_ERROR(testing::Feed(scene, localizer->get()));
-  return (*localizer)->Finish();
+  geometry::Pose error = geometry::Pose::Identity();
+  error.translation() = error_m;
+  LocalizeOptions::RigAdjustment rig;
+  rig.camera_shift_x_m = shift_m.x();
+  rig.camera_shift_y_m = shift_m.y();
+  rig.camera_shift_z_m = shift_m.z();
+  return RunWithStatedCamera(error, rig);
 }
 
 bool WarnsOfExtrinsic(const LocalizeSummary& s) {
