@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -229,6 +230,7 @@ absl::Status ExtrinsicCheckOptions::Validate() const {
   }
   if (!(min_z > 0.0)) return absl::InvalidArgumentError("min_z must be > 0");
   if (min_masks < 1) return absl::InvalidArgumentError("min_masks must be >= 1");
+  if (threads < 1 || threads > 64) return absl::InvalidArgumentError("threads must be in 1..64");
   return absl::OkStatus();
 }
 
@@ -299,22 +301,43 @@ double ExtrinsicCheck::Score(const ExtrinsicCorrection& correction,
     *b = (turn.transpose() * (back * (m.velocity * dt) - correction.shift_m)).cast<float>();
   };
   const FloatCamera fcam = ToFloat(*camera_);
-  std::vector<float> in, ring;
+  const int min_area = MinScoredArea();
+  // Each mask's contrast, on `threads` threads over ranges of the masks; summed in order
+  // below, so the score does not depend on the threads.
+  std::vector<double> values(masks_.size(), -1.0);
+  auto score_range = [&](size_t begin, size_t end) {
+    std::vector<float> in, ring;
+    Eigen::Matrix3f a;
+    Eigen::Vector3f b;
+    for (size_t k = begin; k < end; ++k) {
+      const ExtrinsicMaskSample& s = masks_[k];
+      if (s.area_px < min_area) continue;
+      affine(s.motion, &a, &b);
+      values[k] = std::max(0.0, ScoreTurn(fcam, s, a, b, options_, &in, &ring));
+    }
+  };
+  const size_t n = masks_.size();
+  const size_t workers = std::min<size_t>(static_cast<size_t>(options_.threads), n / 64 + 1);
+  if (workers <= 1) {
+    score_range(0, n);
+  } else {
+    std::vector<std::thread> pool;
+    for (size_t w = 1; w < workers; ++w)
+      pool.emplace_back(score_range, n * w / workers, n * (w + 1) / workers);
+    score_range(0, n / workers);
+    for (std::thread& t : pool) t.join();
+  }
   const int blocks = (frames_ + options_.block_frames - 1) / options_.block_frames;
   std::vector<double> sum(blocks, 0.0);
   std::vector<int> count(blocks, 0);
   double total = 0.0;
   int scored = 0;
-  const int min_area = MinScoredArea();
-  Eigen::Matrix3f a;
-  Eigen::Vector3f b;
-  for (const ExtrinsicMaskSample& s : masks_) {
-    if (s.area_px < min_area) continue;
+  for (size_t k = 0; k < n; ++k) {
+    if (values[k] < 0.0) continue;
+    const ExtrinsicMaskSample& s = masks_[k];
     ++scored;
-    affine(s.motion, &a, &b);
-    const double v = std::max(0.0, ScoreTurn(fcam, s, a, b, options_, &in, &ring));
-    total += v;
-    sum[s.frame / options_.block_frames] += v;
+    total += values[k];
+    sum[s.frame / options_.block_frames] += values[k];
     ++count[s.frame / options_.block_frames];
   }
   if (per_block) {

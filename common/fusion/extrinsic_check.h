@@ -70,6 +70,9 @@ struct ExtrinsicCheckOptions {
   // Diagnostics (0: off): Result() also scores turns about each axis alone, in these steps up
   // to +-max_angle_deg (ExtrinsicCheckResult::profile).
   double profile_step_deg = 0.0;
+  // Threads that score the masks of each candidate (the localizer gives pipeline.threads); the
+  // result does not depend on it.
+  int threads = 1;
 
   // The warning: the best turn is at least warn_angle_deg and better than the stated rotation
   // by at least min_z standard errors of its gain, on at least min_masks masks. The gain is

@@ -27,6 +27,9 @@ absl::Status TreeOptions::Validate() const {
 
 absl::Status PipelineOptions::Validate() const {
   if (threads < 1 || threads > 64) return absl::InvalidArgumentError("threads must be in 1..64");
+  if (bag_readers < 1 || bag_readers > 16) {
+    return absl::InvalidArgumentError("bag_readers must be in 1..16");
+  }
   if (!(max_point_range_m > 0)) return absl::InvalidArgumentError("max_point_range_m must be > 0");
   if (!(map_voxel_m > 0)) return absl::InvalidArgumentError("map_voxel_m must be > 0");
   if (!(map_max_range_m > 0)) return absl::InvalidArgumentError("map_max_range_m must be > 0");

@@ -43,6 +43,10 @@ struct TreeOptions {
 struct PipelineOptions {
   // Worker threads for segmentation (1: segment on the calling thread).
   int threads = 2;
+  // Readers of each bag, each keeping one decompressed chunk (the job's bag adapter): a bag
+  // written out of time order is decompressed only once with 3 (the simulator's: 2767 chunk
+  // loads for 1278 chunks with one reader).
+  int bag_readers = 3;
   // Scan points farther than this from the LiDAR are dropped before accumulation (they are
   // beyond any fruit the camera resolves; the projection culls beyond fusion.max_depth_m).
   double max_point_range_m = 8.0;

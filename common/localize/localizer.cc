@@ -25,6 +25,13 @@
 namespace orchard::localize {
 namespace {
 
+// The extrinsic check scores its candidates on the pipeline's threads.
+fusion::ExtrinsicCheckOptions CheckOptions(const LocalizeOptions& options) {
+  fusion::ExtrinsicCheckOptions check = options.extrinsic_check;
+  check.threads = std::max(1, options.pipeline.threads);
+  return check;
+}
+
 using Clock = std::chrono::steady_clock;
 using Instances = std::vector<segmentation::Instance>;
 
@@ -50,7 +57,7 @@ class SessionLocalizer::Impl {
         window_(options_.window),
         map_(fusion::VoxelMapOptions{options_.pipeline.map_voxel_m}),
         tracker_(options_.tracking),
-        extrinsic_check_(options_.extrinsic_check) {}
+        extrinsic_check_(CheckOptions(options_)) {}
 
   // The camera's velocity in its own axes at `t`, from the trajectory 50 ms either side.
   fusion::CameraMotion CameraMotionAt(double t) const {

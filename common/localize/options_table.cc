@@ -186,6 +186,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"georeference.min_extent_m", &o.georeference.min_extent_m},
       {"georeference.outlier_sigmas", &o.georeference.outlier_sigmas},
       {"pipeline.threads", &o.pipeline.threads},
+      {"pipeline.bag_readers", &o.pipeline.bag_readers},
       {"pipeline.max_point_range_m", &o.pipeline.max_point_range_m},
       {"pipeline.map_voxel_m", &o.pipeline.map_voxel_m},
       {"pipeline.map_max_range_m", &o.pipeline.map_max_range_m},

@@ -10,6 +10,7 @@ add_library(orchard_bag STATIC
   bag_json.cc
   bag_summary.cc
   calibration_messages.cc
+  chunk_cached_view.cc
   frame_pairing.cc
   frame_source.cc
   image_decoder.cc

@@ -226,16 +226,16 @@ std::optional<WalkError> LayoutWalker::Walk(BagFileLayout* layout) {
 
   // Index: connection records, then chunk-info records.
   file_.Seek(layout->index_position);
-  std::set<uint32_t> connection_ids;
+  std::map<uint32_t, std::string> topic_of_connection;
   for (uint32_t i = 0; i < layout->connection_count; ++i) {
     const std::string what = absl::StrCat("connection record ", i + 1);
     if (auto error = ReadRecordHead(what, kOpConnection, &head)) return error;
     if (auto e = FixedField(head.fields, what, "conn", 4, &value)) return e;
-    connection_ids.insert(static_cast<uint32_t>(value));
     auto topic = head.fields.find("topic");
     if (topic == head.fields.end() || topic->second.empty()) {
       return Corrupt(absl::StrCat(what, " has no topic"));
     }
+    topic_of_connection[static_cast<uint32_t>(value)] = topic->second;
     // The data is itself a header block: the connection header.
     Fields connection_header;
     file_.Seek(head.data_position - 4);
@@ -318,7 +318,8 @@ std::optional<WalkError> LayoutWalker::Walk(BagFileLayout* layout) {
       if (auto e = FixedField(head.fields, index_what, "conn", 4, &value)) {
         return e;
       }
-      if (connection_ids.count(static_cast<uint32_t>(value)) == 0) {
+      auto topic = topic_of_connection.find(static_cast<uint32_t>(value));
+      if (topic == topic_of_connection.end()) {
         return Corrupt(absl::StrCat(index_what, " names unknown connection ", value));
       }
       if (auto e = FixedField(head.fields, index_what, "count", 4, &value)) {
@@ -329,9 +330,20 @@ std::optional<WalkError> LayoutWalker::Walk(BagFileLayout* layout) {
                                     " bytes"));
       }
       layout->indexed_messages += value;
-      file_.Skip(head.data_length);
+      std::string entries;
+      if (!file_.Read(head.data_length, &entries)) {
+        return Truncated(absl::StrCat("read error in ", index_what));
+      }
+      std::vector<std::pair<int64_t, uint32_t>>& times = layout->message_chunks[topic->second];
+      const std::string_view bytes(entries);
+      for (size_t at = 0; at + kIndexEntryBytes <= bytes.size(); at += kIndexEntryBytes) {
+        const auto sec = static_cast<int64_t>(LittleEndian(bytes.substr(at, 4)));
+        const auto nsec = static_cast<int64_t>(LittleEndian(bytes.substr(at + 4, 4)));
+        times.emplace_back(sec * 1000000000 + nsec, static_cast<uint32_t>(c));
+      }
     }
   }
+  for (auto& [topic, times] : layout->message_chunks) std::sort(times.begin(), times.end());
   for (auto& [name, stats] : compression) {
     layout->compression.push_back(std::move(stats));
   }

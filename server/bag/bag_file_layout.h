@@ -11,7 +11,9 @@
 #define ORCHARD_SERVER_BAG_BAG_FILE_LAYOUT_H_
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -36,6 +38,9 @@ struct BagFileLayout {
   uint32_t chunk_count = 0;
   uint64_t indexed_messages = 0;                   // sum of the index-data record counts
   std::vector<ChunkCompressionStats> compression;  // by compression name
+  // Where each message is stored: per topic, (bag time in nanoseconds, chunk number in file
+  // order), sorted. For reading in time order through several readers (chunk_cached_view.h).
+  std::map<std::string, std::vector<std::pair<int64_t, uint32_t>>> message_chunks;
 };
 
 // Errors name `path`: NotFound / PermissionDenied when it cannot be opened,

@@ -26,6 +26,7 @@
 #include "server/bag/bag_error.h"
 #include "server/bag/bag_file.h"
 #include "server/bag/calibration_messages.h"
+#include "server/bag/chunk_cached_view.h"
 #include "server/bag/frame_pairing.h"
 #include "server/bag/image_decoder.h"
 #include "server/bag/navigation_messages.h"
@@ -55,6 +56,10 @@ absl::Status StreamOptions::Validate() const {
   }
   if (!std::isfinite(camera_time_offset_s)) {
     return absl::InvalidArgumentError("camera_time_offset_s must be finite");
+  }
+  if (bag_readers < 1 || bag_readers > 16) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("bag_readers must be in [1, 16], got ", bag_readers));
   }
   if (max_warnings_per_kind < 0) {
     return absl::InvalidArgumentError("max_warnings_per_kind must be >= 0");
@@ -102,11 +107,12 @@ class SessionStreamer {
     const std::vector<std::string> topics = topics_.All();
     absl::Status user_error;  // a decode or sink error, not an exception
     absl::Status read = RunGuarded(path, [&] {
-      rosbag::View view((*file)->bag(), rosbag::TopicQuery(topics));
-      for (const rosbag::MessageInstance& message : view) {
+      ChunkCachedView view(**file, topics, options_.bag_readers);
+      view.ForEach([&](const rosbag::MessageInstance& message) {
         user_error = Handle(message);
-        if (!user_error.ok()) return absl::OkStatus();
-      }
+        return user_error.ok();
+      });
+      stats_.chunk_loads += static_cast<uint64_t>(view.chunk_loads());
       return absl::OkStatus();
     });
     if (!user_error.ok()) return user_error;

@@ -53,6 +53,10 @@ struct StreamOptions {
   double camera_time_offset_s = 0.0;
   // Warnings kept per kind (skip reason); the rest are only counted.
   int max_warnings_per_kind = 10;
+  // rosbag readers of each bag, each holding one decompressed chunk
+  // (chunk_cached_view.h): a bag written out of time order is otherwise
+  // decompressed several times over.
+  int bag_readers = 3;
 
   absl::Status Validate() const;
 };
@@ -87,6 +91,8 @@ struct StreamStats {
   uint64_t static_transforms = 0;
   // Serialized message bytes read from the bags (the streamed topics only).
   uint64_t message_bytes = 0;
+  // Times a reader went to another chunk (ChunkCachedView::chunk_loads).
+  uint64_t chunk_loads = 0;
   int bags = 0;
 
   uint64_t SkippedTotal() const;

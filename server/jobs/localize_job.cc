@@ -375,6 +375,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     sink_ptr = &sink;
     bag::StreamOptions stream_options;
     stream_options.require_masks = pass_options.segmentation.backend == "masks";
+    stream_options.bag_readers = pass_options.pipeline.bag_readers;
     stream_options.camera_time_offset_s =
         (config.calibration ? config.calibration->camera_time_offset_s : 0.0) +
         pass_options.rig.camera_time_offset_s;

@@ -4,7 +4,7 @@
 // command line (one session) into a sink that does nothing and prints MB/s,
 // scans/s and images/s.
 //
-//   frame_source_bench [--require-masks] BAG [BAG...]
+//   frame_source_bench [--require-masks] [--readers N] BAG [BAG...]
 //   frame_source_bench --decode-scan COLUMNS   # PointCloud2 decode alone, 128 x COLUMNS
 
 #include <chrono>
@@ -92,12 +92,15 @@ int main(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--require-masks") == 0) {
       options.require_masks = true;
+    } else if (std::strcmp(argv[i], "--readers") == 0 && i + 1 < argc) {
+      options.bag_readers = std::atoi(argv[++i]);
     } else {
       bags.emplace_back(argv[i]);
     }
   }
   if (bags.empty()) {
-    std::fprintf(stderr, "usage: %s [--require-masks] BAG [BAG...] | --decode-scan COLUMNS\n",
+    std::fprintf(stderr,
+                 "usage: %s [--require-masks] [--readers N] BAG [BAG...] | --decode-scan COLUMNS\n",
                  argv[0]);
     return 2;
   }
@@ -122,6 +125,8 @@ int main(int argc, char** argv) {
   std::printf("bags %d, %.1f MB on disk, %.1f MB of messages, %.3f s\n", stats.bags, mb, message_mb,
               seconds);
   std::printf("%.1f MB/s (file), %.1f MB/s (messages)\n", mb / seconds, message_mb / seconds);
+  std::printf("%d bag readers: %llu chunk loads\n", options.bag_readers,
+              static_cast<unsigned long long>(stats.chunk_loads));
   std::printf("%llu scans: %.1f scans/s, %.2f Mpoints/s\n",
               static_cast<unsigned long long>(stats.scans), stats.scans / seconds,
               1e-6 * static_cast<double>(stats.points) / seconds);

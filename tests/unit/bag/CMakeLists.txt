@@ -4,6 +4,7 @@ add_executable(bag_test
   bag_error_test.cc
   bag_file_layout_test.cc
   bag_summary_test.cc
+  chunk_cached_view_test.cc
   frame_source_test.cc
   inspect_report_test.cc
   real_bag_test.cc

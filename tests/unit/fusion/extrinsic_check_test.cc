@@ -243,6 +243,22 @@ TEST(ExtrinsicCheckTest, FindsTheTimeOffsetOfALateCamera) {
   EXPECT_GE(timed.score_best, coordinates_only.score_best);
 }
 
+TEST(ExtrinsicCheckTest, ThreadsScoreAsOneThreadDoes) {
+  ExtrinsicCheckOptions o = SceneOptions();
+  const ExtrinsicCheckResult one = CheckMovingCamera(0.03, o);
+  for (int threads : {2, 3, 8}) {
+    o.threads = threads;
+    const ExtrinsicCheckResult many = CheckMovingCamera(0.03, o);
+    EXPECT_EQ(many.score_stated, one.score_stated) << threads;
+    EXPECT_EQ(many.score_best, one.score_best) << threads;
+    EXPECT_EQ(many.z, one.z) << threads;
+    EXPECT_EQ(many.best_turn_deg, one.best_turn_deg) << threads;
+    EXPECT_EQ(many.best_time_offset_s, one.best_time_offset_s) << threads;
+    EXPECT_EQ(many.evaluations, one.evaluations) << threads;
+  }
+  EXPECT_GT(one.masks, 128);  // enough masks for 3 threads (64 a thread at least)
+}
+
 TEST(ExtrinsicCheckTest, SmallErrorIsReportedButNotWarned) {
   const Eigen::Matrix3d error = Eigen::AngleAxisd(0.15 * kDeg, Eigen::Vector3d::UnitY()).matrix();
   const ExtrinsicCheckResult r = Check(error, 10);
@@ -323,6 +339,9 @@ TEST(ExtrinsicCheckOptionsTest, ValidateRejectsBadValues) {
   EXPECT_FALSE(o.Validate().ok());
   o = {};
   o.ring_px = 0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.threads = 0;
   EXPECT_FALSE(o.Validate().ok());
   o = {};
   o.min_area_quantile = 1.0;
