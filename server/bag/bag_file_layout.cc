@@ -28,6 +28,9 @@ constexpr uint8_t kOpChunkInfo = 0x06;
 constexpr uint8_t kOpConnection = 0x07;
 constexpr uint32_t kIndexEntryBytes = 12;     // sec, nsec, offset
 constexpr uint32_t kChunkInfoEntryBytes = 8;  // connection id, count
+// BagFileLayout::message_chunks is left empty for bags with more messages (16 bytes each).
+constexpr uint64_t kMaxMessageChunks = 8000000;
+constexpr uint64_t kIndexEntriesPerRead = 4096;
 // ros::Header::parse refuses longer fields.
 constexpr uint32_t kMaxHeaderFieldBytes = 1000000;
 
@@ -330,16 +333,25 @@ std::optional<WalkError> LayoutWalker::Walk(BagFileLayout* layout) {
                                     " bytes"));
       }
       layout->indexed_messages += value;
-      std::string entries;
-      if (!file_.Read(head.data_length, &entries)) {
-        return Truncated(absl::StrCat("read error in ", index_what));
+      if (layout->indexed_messages > kMaxMessageChunks) {
+        layout->message_chunks.clear();
+        file_.Skip(head.data_length);
+        continue;
       }
       std::vector<std::pair<int64_t, uint32_t>>& times = layout->message_chunks[topic->second];
-      const std::string_view bytes(entries);
-      for (size_t at = 0; at + kIndexEntryBytes <= bytes.size(); at += kIndexEntryBytes) {
-        const auto sec = static_cast<int64_t>(LittleEndian(bytes.substr(at, 4)));
-        const auto nsec = static_cast<int64_t>(LittleEndian(bytes.substr(at + 4, 4)));
-        times.emplace_back(sec * 1000000000 + nsec, static_cast<uint32_t>(c));
+      std::string entries;
+      for (uint64_t left = value; left > 0;) {
+        const uint64_t n = std::min<uint64_t>(left, kIndexEntriesPerRead);
+        if (!file_.Read(n * kIndexEntryBytes, &entries)) {
+          return Truncated(absl::StrCat("read error in ", index_what));
+        }
+        const std::string_view bytes(entries);
+        for (size_t at = 0; at + kIndexEntryBytes <= bytes.size(); at += kIndexEntryBytes) {
+          const auto sec = static_cast<int64_t>(LittleEndian(bytes.substr(at, 4)));
+          const auto nsec = static_cast<int64_t>(LittleEndian(bytes.substr(at + 4, 4)));
+          times.emplace_back(sec * 1000000000 + nsec, static_cast<uint32_t>(c));
+        }
+        left -= n;
       }
     }
   }

@@ -40,6 +40,7 @@ struct BagFileLayout {
   std::vector<ChunkCompressionStats> compression;  // by compression name
   // Where each message is stored: per topic, (bag time in nanoseconds, chunk number in file
   // order), sorted. For reading in time order through several readers (chunk_cached_view.h).
+  // Empty for format 1.2 bags and bags of more than 8 million messages.
   std::map<std::string, std::vector<std::pair<int64_t, uint32_t>>> message_chunks;
 };
 
