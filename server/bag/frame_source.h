@@ -1,7 +1,8 @@
 // Copyright 2024 Orchard4D authors.
 //
 // The streaming frame source: reads a session's ROS1 bags message by message
-// (rosbag::View over the needed topics, never a whole bag in memory), decodes
+// (rosbag views over the needed topics through chunk_cached_view.h, never a
+// whole bag in memory), decodes
 // each sensor message into the plain types of fusion/sensor_data.h and hands
 // them to a SensorSink in bag time order. This is the boundary where rosbag's
 // exceptions become absl::Status values; nothing here throws.
