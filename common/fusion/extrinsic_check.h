@@ -31,9 +31,13 @@ struct ExtrinsicCheckOptions {
   // When the check warns, the job localizes the session again with the camera turned by the
   // best turn (LocalizeOptions::rig); up to twice the time then (less with early_fraction).
   bool correct = true;
-  // With `correct`, the job also checks once this share of the session has streamed, and
-  // starts again corrected at once when the check warns then (0: only at the end).
-  double early_fraction = 0.35;
+  // With `correct`, the job also checks once this share of the session has streamed (at its
+  // next checkpoint, every 25 frames, and again at the later ones while too few masks are kept to
+  // judge), and starts again corrected at once when the check warns then (0: only at the end).
+  // 0.25 (was 0.35): row 401 at the rig's rates with images 30 ms late checked at 29 % instead of
+  // 35 %, found 30.0 ms (32.5 ms and a 0.09 deg turn at 35 %), counted as the exact bag does
+  // (+2.1 %, +2.8 % at 0.35) and took 0.51 x real time (0.56 x) in back-to-back runs.
+  double early_fraction = 0.25;
   // With `correct`, a job whose parameters set no camera turn starts from the turn of the
   // orchard's latest job whose check confirmed it, when that job's stated extrinsic is this
   // session's: the rig is the same from visit to visit.

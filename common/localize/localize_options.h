@@ -127,7 +127,7 @@ struct LocalizeOptions {
   fusion::FusionOptions fusion;
   // (ours) A check of the stated LiDAR-camera rotation against the session's masks
   // (fusion/extrinsic_check.h). When it warns, the job localizes the session again with the
-  // turn it found (`correct`, and `rig` below), from 35 % of the session on when the check warns
+  // turn it found (`correct`, and `rig` below), from 25 % of the session on when the check warns
   // there already (`early_fraction`): row 505 with a 0.5 deg error +20.5 / +8.6 / -1.2 / +6.1 %
   // -> +2.3 / +1.5 / -0.6 / +5.5 % (exact extrinsic +2.7 / 0.0 / -2.5 / +4.8 %). No exact
   // session of 31 warned (BENCHMARK.md).

@@ -235,18 +235,18 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
   ASSERT_EQ(truth["sessions"].size(), 2u);
   const std::vector<std::string> params = {"extrinsic_check.min_masks=60",
                                            "extrinsic_check.min_z=2"};
-  auto with = [&](const std::string& p) {
-    std::vector<std::string> all = params;
-    all.push_back(p);
-    return all;
-  };
   json first_turned;
-  for (const std::string early_fraction : {"0.6", "0"}) {
+  // 0.05 with 100 masks to judge: the first checkpoint past it (frame 25 of 66) has about 70, and
+  // the check is tried again at the next one (frame 50, 140 masks).
+  for (const std::string early_fraction : {"0.6", "0.05", "0"}) {
     SCOPED_TRACE("early_fraction " + early_fraction);
     std::string err;
+    std::vector<std::string> case_params = {"extrinsic_check.min_z=2",
+                                            "extrinsic_check.early_fraction=" + early_fraction};
+    case_params.push_back(early_fraction == "0.05" ? "extrinsic_check.min_masks=100"
+                                                   : "extrinsic_check.min_masks=60");
     const json result =
-        UploadSession(out, truth["sessions"][0], "turned" + early_fraction,
-                      with("extrinsic_check.early_fraction=" + early_fraction), &err);
+        UploadSession(out, truth["sessions"][0], "turned" + early_fraction, case_params, &err);
     if (first_turned.is_null()) first_turned = result;
     bool corrected = false, stopped_early = false;
     for (const json& w : result["warnings"]) {
@@ -259,6 +259,15 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
     EXPECT_NE(err.find("orchard: warning: job "), std::string::npos) << err;
     EXPECT_NE(err.find("localized again with the camera turned"), std::string::npos) << err;
     EXPECT_EQ(stopped_early, early_fraction != "0") << result["warnings"].dump();
+    if (early_fraction == "0.05") {
+      // Past the first checkpoint (frame 25), where the check could not judge yet.
+      const std::string text = result["warnings"][0].get<std::string>();
+      const size_t at = text.find("the first pass's check: after ");
+      ASSERT_NE(at, std::string::npos) << text;
+      const double percent = std::atof(text.c_str() + at + 30);
+      const double frames = result["localization"]["frames_received"].get<double>();
+      EXPECT_GT(percent, 100.0 * 25.0 / frames + 1.0) << text;
+    }
     // The simulator stated the camera turned by 0.8 deg; the turn back is (0.03, 0.65, 0.47).
     const json& p = result["parameters"];
     EXPECT_NEAR(p["rig.camera_turn_x_deg"].get<double>(), 0.03, 0.2) << p.dump();
