@@ -349,6 +349,12 @@ double ExtrinsicCheck::Score(const ExtrinsicCorrection& correction,
   return scored > 0 ? total / scored : 0.0;
 }
 
+int ExtrinsicCheck::ScoredMasks() const {
+  const int min_area = MinScoredArea();
+  return static_cast<int>(std::count_if(masks_.begin(), masks_.end(),
+                                        [&](const auto& m) { return m.area_px >= min_area; }));
+}
+
 int ExtrinsicCheck::MinScoredArea() const {
   if (masks_.empty() || options_.min_area_quantile <= 0.0) return 0;
   std::vector<int> areas;

@@ -172,6 +172,8 @@ class ExtrinsicCheck {
                std::vector<double>* per_block = nullptr) const;
 
   const std::vector<ExtrinsicMaskSample>& masks() const { return masks_; }
+  // The kept masks that Result() scores (min_area_quantile): ExtrinsicCheckResult::masks.
+  int ScoredMasks() const;
 
  private:
   void Thin();

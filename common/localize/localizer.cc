@@ -152,6 +152,10 @@ class SessionLocalizer::Impl {
     if (!options_.extrinsic_check.enabled) return std::nullopt;
     return extrinsic_check_.Result();
   }
+  bool ExtrinsicCheckCanJudge() const {
+    return options_.extrinsic_check.enabled &&
+           extrinsic_check_.ScoredMasks() >= options_.extrinsic_check.min_masks;
+  }
 
   absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage) {
     auto stage = [&](const std::string& name, double fraction) -> absl::Status {
@@ -482,6 +486,7 @@ int64_t SessionLocalizer::frames_processed() const { return impl_->frames_proces
 std::optional<fusion::ExtrinsicCheckResult> SessionLocalizer::CheckExtrinsicNow() const {
   return impl_->CheckExtrinsicNow();
 }
+bool SessionLocalizer::ExtrinsicCheckCanJudge() const { return impl_->ExtrinsicCheckCanJudge(); }
 absl::StatusOr<LocalizeResult> SessionLocalizer::Finish(const StageCallback& on_stage) {
   return impl_->Finish(on_stage);
 }

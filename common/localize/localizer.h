@@ -140,6 +140,8 @@ class SessionLocalizer {
 
   // The extrinsic check on the frames processed so far (nullopt when disabled).
   std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow() const;
+  // Whether that check would have enough masks to judge (ExtrinsicCheckResult::checked).
+  bool ExtrinsicCheckCanJudge() const;
 
   absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage = nullptr);
 

@@ -357,10 +357,10 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
       if (frames % 25 != 0) return absl::OkStatus();
       ORCHARD_RETURN_IF_ERROR(ctx.CheckPoint());
       const double done = duration > 0 ? std::clamp((stamp - start) / duration, 0.0, 1.0) : 0.0;
-      if (!early_checked && done >= early) {
+      // With too few masks yet to judge, again at the next checkpoint.
+      if (!early_checked && done >= early && localizer->ExtrinsicCheckCanJudge()) {
+        early_checked = true;
         std::optional<fusion::ExtrinsicCheckResult> r = localizer->CheckExtrinsicNow();
-        // Too few masks yet to judge: again at the next checkpoint.
-        early_checked = !r || r->checked;
         if (r && r->inconsistent) {
           pass.early_check = std::move(r);
           pass.early_at = done;

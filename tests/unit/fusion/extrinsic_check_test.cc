@@ -301,6 +301,8 @@ TEST(ExtrinsicCheckTest, KeepsAtMostMaxMasksSpreadOverTheFrames) {
     last_frame = std::max(last_frame, m.frame);
   }
   EXPECT_EQ(check.Result().frames, last_frame + 1);
+  EXPECT_EQ(check.ScoredMasks(), check.Result().masks);
+  EXPECT_GT(check.ScoredMasks(), 0);
   o.enabled = false;
   EXPECT_FALSE(ExtrinsicCheck(o).Wants(0));
 }
