@@ -174,6 +174,8 @@ class ExtrinsicCheck {
   const std::vector<ExtrinsicMaskSample>& masks() const { return masks_; }
   // The kept masks that Result() scores (min_area_quantile): ExtrinsicCheckResult::masks.
   int ScoredMasks() const;
+  // Whether Result() would have enough masks to judge (ExtrinsicCheckResult::checked).
+  bool CanJudge() const { return ScoredMasks() >= options_.min_masks; }
 
  private:
   void Thin();

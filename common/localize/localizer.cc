@@ -153,8 +153,7 @@ class SessionLocalizer::Impl {
     return extrinsic_check_.Result();
   }
   bool ExtrinsicCheckCanJudge() const {
-    return options_.extrinsic_check.enabled &&
-           extrinsic_check_.ScoredMasks() >= options_.extrinsic_check.min_masks;
+    return options_.extrinsic_check.enabled && extrinsic_check_.CanJudge();
   }
 
   absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage) {

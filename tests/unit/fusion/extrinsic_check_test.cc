@@ -302,6 +302,7 @@ TEST(ExtrinsicCheckTest, KeepsAtMostMaxMasksSpreadOverTheFrames) {
   }
   EXPECT_EQ(check.Result().frames, last_frame + 1);
   EXPECT_EQ(check.ScoredMasks(), check.Result().masks);
+  EXPECT_EQ(check.CanJudge(), check.Result().checked);
   EXPECT_GT(check.ScoredMasks(), 0);
   o.enabled = false;
   EXPECT_FALSE(ExtrinsicCheck(o).Wants(0));
