@@ -80,11 +80,16 @@ int RunList(const GlobalOptions& global, const TreesArgs& args) {
   auto stub = v1::OrchardService::NewStub(context.channel());
   v1::ListTreesRequest request;
   request.set_orchard(args.orchard);
-  v1::ListTreesResponse response;
-  context.Check(stub->ListTrees(context.Unary().get(), request, &response), "list trees");
+  std::vector<v1::Tree> listed;
+  do {
+    v1::ListTreesResponse response;
+    context.Check(stub->ListTrees(context.Unary().get(), request, &response), "list trees");
+    listed.insert(listed.end(), response.trees().begin(), response.trees().end());
+    request.set_page_token(response.next_page_token());
+  } while (!request.page_token().empty());
   if (global.json) {
     nlohmann::json trees = nlohmann::json::array();
-    for (const v1::Tree& t : response.trees()) {
+    for (const v1::Tree& t : listed) {
       nlohmann::json tree = {
           {"id", t.id()},
           {"row", t.row()},
@@ -100,7 +105,7 @@ int RunList(const GlobalOptions& global, const TreesArgs& args) {
     return kExitOk;
   }
   Table table({"ID", "ROW", "X", "Y", "Z", "LAT", "LON", "SOURCE"});
-  for (const v1::Tree& t : response.trees()) {
+  for (const v1::Tree& t : listed) {
     table.AddRow({t.id(), t.row(), Coordinate(t, 0), Coordinate(t, 1), Coordinate(t, 2),
                   t.has_latlon() ? FormatDouble(t.lat(), 7) : "",
                   t.has_latlon() ? FormatDouble(t.lon(), 7) : "", t.source()});

@@ -8,6 +8,7 @@
 #include "common/base/status_macros.h"
 #include "server/api/convert.h"
 #include "server/api/ids.h"
+#include "server/api/page_token.h"
 #include "server/api/service_core.h"
 #include "server/store/store.h"
 
@@ -103,9 +104,15 @@ absl::StatusOr<v1::ListTreesResponse> ServiceCore::ListTrees(const Principal& p,
   ORCHARD_RETURN_IF_ERROR(ValidateOrchardName(r.orchard()));
   ORCHARD_RETURN_IF_ERROR(Authorize(p, v1::ROLE_VIEWER, r.orchard()));
   ORCHARD_ASSIGN_OR_RETURN(store::OrchardRecord orchard, store_->GetOrchard(r.orchard()));
-  ORCHARD_ASSIGN_OR_RETURN(std::vector<store::TreeRecord> rows, store_->ListTrees(orchard.id));
+  ORCHARD_ASSIGN_OR_RETURN(
+      int size, PageSize(r.page_size(), limits_.default_page_size, limits_.max_page_size));
+  const std::string fingerprint = absl::StrCat("trees/", r.orchard());
+  ORCHARD_ASSIGN_OR_RETURN(int64_t after, DecodePageToken(r.page_token(), fingerprint));
+  ORCHARD_ASSIGN_OR_RETURN(std::vector<store::TreeRecord> rows,
+                           store_->ListTreesPage(orchard.id, {after, size + 1}));
   v1::ListTreesResponse out;
-  for (const store::TreeRecord& t : rows) *out.add_trees() = ToProto(t);
+  out.set_next_page_token(
+      FillPage(rows, size, fingerprint, [&](const auto& t) { *out.add_trees() = ToProto(t); }));
   return out;
 }
 

@@ -32,6 +32,8 @@ class SqliteStore final : public Store {
   absl::Status ReplaceTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees) override;
   absl::Status MergeTrees(int64_t orchard_id, const std::vector<TreeRecord>& trees) override;
   absl::StatusOr<std::vector<TreeRecord>> ListTrees(int64_t orchard_id) override;
+  absl::StatusOr<std::vector<TreeRecord>> ListTreesPage(int64_t orchard_id,
+                                                        const PageSpec& page) override;
 
   absl::StatusOr<std::optional<BagRecord>> FindBag(const std::string& sha256) override;
   absl::StatusOr<UploadRecord> CreateUpload(const UploadRecord& u) override;

@@ -1,4 +1,5 @@
 // Tree layouts of the SQLite store.
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -121,6 +122,11 @@ absl::Status SqliteStore::MergeTrees(int64_t orchard_id, const std::vector<TreeR
 }
 
 absl::StatusOr<std::vector<TreeRecord>> SqliteStore::ListTrees(int64_t orchard_id) {
+  return ListTreesPage(orchard_id, {0, std::numeric_limits<int>::max()});
+}
+
+absl::StatusOr<std::vector<TreeRecord>> SqliteStore::ListTreesPage(int64_t orchard_id,
+                                                                   const PageSpec& page) {
   using Out = absl::StatusOr<std::vector<TreeRecord>>;
   return WithReader<Out>([&](SqliteDb& db) -> Out {
     ORCHARD_ASSIGN_OR_RETURN(
@@ -128,8 +134,8 @@ absl::StatusOr<std::vector<TreeRecord>> SqliteStore::ListTrees(int64_t orchard_i
         db.Prepare("SELECT t.id, t.orchard_id, t.name, COALESCE(r.name, ''), t.x, t.y, t.z, "
                    "t.lat, t.lon, t.source FROM trees t "
                    "LEFT JOIN orchard_rows r ON r.id = t.row_id "
-                   "WHERE t.orchard_id = ? ORDER BY t.id"));
-    st.Bind(1, orchard_id);
+                   "WHERE t.orchard_id = ? AND t.id > ? ORDER BY t.id LIMIT ?"));
+    st.Bind(1, orchard_id).Bind(2, page.after_id).Bind(3, page.limit);
     return CollectRows(st, ReadTreeRow);
   });
 }

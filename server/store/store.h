@@ -43,6 +43,9 @@ class Store {
   // All trees of the orchard (imported and detected) in the order they were
   // first stored.
   virtual absl::StatusOr<std::vector<TreeRecord>> ListTrees(int64_t orchard_id) = 0;
+  // The same, `page.limit` trees after the tree of id `page.after_id`.
+  virtual absl::StatusOr<std::vector<TreeRecord>> ListTreesPage(int64_t orchard_id,
+                                                                const PageSpec& page) = 0;
 
   // Bags and uploads.
   virtual absl::StatusOr<std::optional<BagRecord>> FindBag(const std::string& sha256) = 0;

@@ -10,7 +10,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "tests/integration/cli_runner.h"
 #include "tests/integration/server_test.h"
 
@@ -100,6 +102,86 @@ TEST_F(TreesTest, CliImportThenListOverGrpcRestAndCli) {
       RunCliAgainst(*server_, {"--json", "trees", "list", "--orchard", "grove"});
   ASSERT_EQ(as_json.exit_code, 0) << Describe(as_json);
   EXPECT_EQ(json::parse(as_json.out)["trees"][0]["position"], json::array({1.5, 0.25, 0.1}));
+}
+
+TEST_F(TreesTest, ListTreesPagesOverGrpcRestAndCli) {
+  // More trees than the server's default page (100): the CLI follows the pages.
+  std::string csv = "tree_id,row,x,y\n";
+  for (int i = 1; i <= 250; ++i) csv += absl::StrCat("T", i, ",R", 1 + i / 100, ",", i, ",0\n");
+  ASSERT_EQ(
+      RunCliAgainst(*server_, {"trees", "import", "--orchard", "big", WriteFile("big.csv", csv)})
+          .exit_code,
+      0);
+  ASSERT_EQ(RunCliAgainst(*server_, {"trees", "import", "--orchard", "small",
+                                     WriteFile("small.csv", "T1,R1,1,1\nT2,R1,2,2\n")})
+                .exit_code,
+            0);
+
+  v1::ListTreesResponse first;
+  ASSERT_TRUE(ListTrees(*api_, "big", &first).ok());
+  EXPECT_EQ(first.trees_size(), 100);
+  EXPECT_FALSE(first.next_page_token().empty());
+
+  std::vector<std::string> ids;
+  v1::ListTreesRequest request;
+  request.set_orchard("big");
+  request.set_page_size(64);
+  int pages = 0;
+  do {
+    v1::ListTreesResponse page;
+    const grpc::Status s = api_->orchards().ListTrees(api_->Context().get(), request, &page);
+    ASSERT_TRUE(s.ok()) << StatusText(s);
+    EXPECT_LE(page.trees_size(), 64);
+    for (const v1::Tree& t : page.trees()) ids.push_back(t.id());
+    request.set_page_token(page.next_page_token());
+    ++pages;
+  } while (!request.page_token().empty());
+  EXPECT_EQ(pages, 4);
+  ASSERT_EQ(ids.size(), 250u);
+  for (int i = 0; i < 250; ++i) EXPECT_EQ(ids[i], absl::StrCat("T", i + 1));
+
+  // A token is bound to its orchard; a negative size is refused.
+  request.set_orchard("small");
+  request.set_page_token(first.next_page_token());
+  v1::ListTreesResponse refused;
+  EXPECT_EQ(api_->orchards().ListTrees(api_->Context().get(), request, &refused).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  request.set_page_token("");
+  request.set_page_size(-1);
+  EXPECT_EQ(api_->orchards().ListTrees(api_->Context().get(), request, &refused).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  request.set_page_size(0);
+  ASSERT_TRUE(api_->orchards().ListTrees(api_->Context().get(), request, &refused).ok());
+  EXPECT_EQ(refused.trees_size(), 2);
+  EXPECT_TRUE(refused.next_page_token().empty());
+
+  const httplib::Result rest =
+      RestGet("/v1/orchards/big/trees?page_size=200", server_->admin_token());
+  ASSERT_TRUE(rest);
+  ASSERT_EQ(rest->status, 200) << rest->body;
+  const json page1 = json::parse(rest->body);
+  ASSERT_EQ(page1["trees"].size(), 200u);
+  const httplib::Result rest2 = RestGet("/v1/orchards/big/trees?page_size=200&page_token=" +
+                                            page1["next_page_token"].get<std::string>(),
+                                        server_->admin_token());
+  ASSERT_TRUE(rest2);
+  ASSERT_EQ(rest2->status, 200) << rest2->body;
+  const json page2 = json::parse(rest2->body);
+  ASSERT_EQ(page2["trees"].size(), 50u);
+  EXPECT_EQ(page2["trees"][0]["id"], "T201");
+  EXPECT_FALSE(page2.contains("next_page_token") &&
+               !page2["next_page_token"].get<std::string>().empty());
+  const httplib::Result bad =
+      RestGet("/v1/orchards/small/trees?page_token=" + page1["next_page_token"].get<std::string>(),
+              server_->admin_token());
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400) << bad->body;
+
+  const CliResult all = RunCliAgainst(*server_, {"--json", "trees", "list", "--orchard", "big"});
+  ASSERT_EQ(all.exit_code, 0) << Describe(all);
+  const json listed = json::parse(all.out)["trees"];
+  ASSERT_EQ(listed.size(), 250u);
+  EXPECT_EQ(listed[249]["id"], "T250");
 }
 
 TEST_F(TreesTest, ReimportReplacesAndMergeKeeps) {

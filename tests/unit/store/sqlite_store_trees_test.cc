@@ -146,6 +146,28 @@ TEST_F(SqliteStoreTreesTest, UnknownOrchardIsNotFound) {
   EXPECT_TRUE(store_->ListTrees(orchard_.id + 100)->empty());
 }
 
+TEST_F(SqliteStoreTreesTest, ListTreesPageContinuesAfterTheLastId) {
+  std::vector<TreeRecord> trees;
+  for (int i = 0; i < 5; ++i) trees.push_back(Xy(absl::StrCat("T", i), "R1", i, 0));
+  ASSERT_TRUE(store_->ReplaceTrees(orchard_.id, trees).ok());
+  auto other = store_->CreateOrchard("other");
+  ASSERT_TRUE(other.ok());
+  ASSERT_TRUE(store_->ReplaceTrees(other->id, {Xy("X", "R1", 0, 0)}).ok());
+
+  auto first = store_->ListTreesPage(orchard_.id, {0, 2});
+  ASSERT_TRUE(first.ok()) << first.status();
+  ASSERT_EQ(first->size(), 2u);
+  EXPECT_EQ((*first)[0].name, "T0");
+  EXPECT_EQ((*first)[1].name, "T1");
+  auto rest = store_->ListTreesPage(orchard_.id, {(*first)[1].id, 10});
+  ASSERT_TRUE(rest.ok()) << rest.status();
+  ASSERT_EQ(rest->size(), 3u);
+  EXPECT_EQ((*rest)[0].name, "T2");
+  EXPECT_EQ((*rest)[2].name, "T4");
+  EXPECT_TRUE(store_->ListTreesPage(orchard_.id, {(*rest)[2].id, 10})->empty());
+  EXPECT_EQ(store_->ListTrees(orchard_.id)->size(), 5u);
+}
+
 TEST_F(SqliteStoreTreesTest, TreesOfOtherOrchardsAreUntouched) {
   auto other = store_->CreateOrchard("other");
   ASSERT_TRUE(other.ok());
