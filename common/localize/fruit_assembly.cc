@@ -117,6 +117,10 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   // The count rule's total frames apply only where the fragment merge runs.
   tracking::CountRuleOptions count_options = options.count;
   count_options.min_total_frames = 0;
+  if (summary.small_fruit_rules) {
+    count_options.filled_gap_frames =
+        std::max(count_options.filled_gap_frames, options.small_fruit.filled_gap_frames);
+  }
   auto fragments = [&]() -> absl::Status {
     const tracking::FragmentMergeOptions merge_options =
         tracking::AtFrameRate(options.fragment_merge, rate, options.count.reference_rate_hz);
@@ -124,11 +128,13 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     count_options.min_total_frames = summary.small_fruit_rules
                                          ? options.small_fruit.min_total_frames
                                          : options.count.min_total_frames;
+    tracking::CountRuleOptions passing = options.count;
+    passing.filled_gap_frames = count_options.filled_gap_frames;
     std::vector<bool> is_short;
     std::vector<std::optional<Eigen::Vector3d>> centers;
     for (const tracking::Track& t : tracks) {
       is_short.push_back(tracking::IsFragment(
-          t, tracking::PassesCountRule(t, options.count, count_rate), options.fragment_merge));
+          t, tracking::PassesCountRule(t, passing, count_rate), options.fragment_merge));
       centers.push_back(tracking::MeanCentroid(t));
     }
     ORCHARD_ASSIGN_OR_RETURN(
@@ -238,8 +244,9 @@ void ApplyVisibilityRule(const PipelineOptions& options, double fx, LocalizeSumm
   size_t out = 0;
   for (size_t i = 0; i < tracks.size(); ++i) {
     if (sizes[i].diameter_m &&
-        tracking::WellSeenObservations(tracks[i], std::max(*sizes[i].diameter_m, floor_m), fx,
-                                       options.min_visible_fraction) < options.min_visible_frames) {
+        tracking::WellSeenObservations(
+            tracks[i], std::max(*sizes[i].diameter_m, floor_m), fx, options.min_visible_fraction,
+            options.visible_filled_gap_frames) < options.min_visible_frames) {
       ++summary.tracks_dropped_by_visibility;
       continue;
     }
@@ -286,6 +293,8 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
       PipelineOptions pipeline = options.pipeline;
       if (summary.small_fruit_rules) {
         pipeline.min_visible_frames = options.small_fruit.min_visible_frames;
+        pipeline.visible_filled_gap_frames =
+            std::max(pipeline.visible_filled_gap_frames, options.small_fruit.filled_gap_frames);
       }
       ApplyVisibilityRule(pipeline, input.camera.fx, summary, sizes, positions, kept);
     }

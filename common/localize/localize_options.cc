@@ -41,6 +41,9 @@ absl::Status PipelineOptions::Validate() const {
     return absl::InvalidArgumentError("min_visible_fraction must be in [0, 1]");
   }
   if (min_visible_frames < 0) return absl::InvalidArgumentError("min_visible_frames must be >= 0");
+  if (visible_filled_gap_frames < 0) {
+    return absl::InvalidArgumentError("visible_filled_gap_frames must be >= 0");
+  }
   if (!(visible_diameter_floor >= 0.0 && visible_diameter_floor <= 2.0)) {
     return absl::InvalidArgumentError("visible_diameter_floor must be in [0, 2]");
   }
@@ -81,10 +84,10 @@ absl::Status LocalizeOptions::Validate() const {
     return absl::InvalidArgumentError("rig: camera_time_offset_s must be within +-1 s");
   }
   if (!(small_fruit.max_session_diameter_m >= 0.0) || small_fruit.min_total_frames < 0 ||
-      small_fruit.min_visible_frames < 0) {
+      small_fruit.min_visible_frames < 0 || small_fruit.filled_gap_frames < 0) {
     return absl::InvalidArgumentError(
-        "small_fruit: max_session_diameter_m, min_total_frames and min_visible_frames must be >= "
-        "0");
+        "small_fruit: max_session_diameter_m, min_total_frames, min_visible_frames and "
+        "filled_gap_frames must be >= 0");
   }
   return absl::OkStatus();
 }

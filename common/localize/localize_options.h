@@ -73,6 +73,13 @@ struct PipelineOptions {
   // shorter count rule below wins back (8.8 %).
   double min_visible_fraction = 0.3;
   int min_visible_frames = 4;
+  // (ours) A gap of at most this many frames between two well-seen observations counts as
+  // well seen (tracking::WellSeenObservations): the detector missed the fruit there. 0: off.
+  // With count.filled_gap_frames, tried at 1 and left off: tuning season 11 -3.0 / -2.0 / +3.3 /
+  // -1.5 / -0.5 % -> -0.4 / -0.7 / +4.2 / -1.0 / +0.8 %, but row 404 +4.2 / +0.5 / 0.0 / +5.9 %
+  // -> +5.3 / +2.9 / +1.5 / +8.1 % (more duplicates than fruit won back). Only in small-fruit
+  // sessions: see small_fruit.filled_gap_frames.
+  int visible_filled_gap_frames = 0;
   // (ours) The disc of the visibility rule is at least this fraction of the session's median
   // sized diameter: a fruit seen only in part is sized small from its part, which would make
   // its slivers look whole. 0: each fruit's own diameter. On the tuning seed row 101 (08-13) the
@@ -243,6 +250,14 @@ struct LocalizeOptions {
     double max_session_diameter_m = 0.032;
     int min_total_frames = 2;
     int min_visible_frames = 3;
+    // And a gap of at most this many frames between two observations counts as seen, in the
+    // count rule and the visibility rule (count.filled_gap_frames and
+    // pipeline.visible_filled_gap_frames, the larger of each and this). Tried at 1 and left
+    // off: the tuning small-fruit sessions (season 11 05-24 / 06-12, row 404 06-12) went from
+    // -3.0 / -2.0 / +4.2 % to -0.4 / -0.7 / +5.3 %, the held-out ones (season 303 05-24 /
+    // 06-12, row 202 and row 505 06-12) from -6.2 / +2.3 / -0.7 / +2.7 % to -4.4 / +3.8 / +0.7
+    // / +3.5 %: a shift up, not fewer errors.
+    int filled_gap_frames = 0;
   } small_fruit;
   sizing::SizingOptions sizing;
   TreeOptions trees;

@@ -147,6 +147,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"count.min_consecutive_frames", &o.count.min_consecutive_frames},
       {"count.min_total_frames", &o.count.min_total_frames},
       {"count.max_gap_frames", &o.count.max_gap_frames},
+      {"count.filled_gap_frames", &o.count.filled_gap_frames},
       {"count.reference_rate_hz", &o.count.reference_rate_hz},
       {"count.reference_speed_mps", &o.count.reference_speed_mps},
       {"refinement.enabled", &o.refinement.enabled},
@@ -195,10 +196,12 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.position", &o.pipeline.position},
       {"pipeline.min_visible_fraction", &o.pipeline.min_visible_fraction},
       {"pipeline.min_visible_frames", &o.pipeline.min_visible_frames},
+      {"pipeline.visible_filled_gap_frames", &o.pipeline.visible_filled_gap_frames},
       {"pipeline.visible_diameter_floor", &o.pipeline.visible_diameter_floor},
       {"small_fruit.max_session_diameter_m", &o.small_fruit.max_session_diameter_m},
       {"small_fruit.min_total_frames", &o.small_fruit.min_total_frames},
       {"small_fruit.min_visible_frames", &o.small_fruit.min_visible_frames},
+      {"small_fruit.filled_gap_frames", &o.small_fruit.filled_gap_frames},
   };
 }
 

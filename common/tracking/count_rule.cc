@@ -18,6 +18,9 @@ absl::Status CountRuleOptions::Validate() const {
   if (min_total_frames < 0) {
     return absl::InvalidArgumentError("count rule min_total_frames must be >= 0");
   }
+  if (filled_gap_frames < 0) {
+    return absl::InvalidArgumentError("count rule filled_gap_frames must be >= 0");
+  }
   if (!(reference_rate_hz >= 0.0)) {
     return absl::InvalidArgumentError("count rule reference_rate_hz must be >= 0");
   }
@@ -60,11 +63,12 @@ int RequiredTotal(const CountRuleOptions& options, double frame_rate_hz) {
 }
 
 bool PassesCountRule(const Track& track, const CountRuleOptions& options, double frame_rate_hz) {
-  if (LongestConsecutiveRun(track, options.max_gap_frames) > RequiredRun(options, frame_rate_hz)) {
-    return true;
-  }
-  return options.min_total_frames > 0 &&
-         static_cast<int>(track.observations.size()) > RequiredTotal(options, frame_rate_hz);
+  const int run = std::max(LongestConsecutiveRun(track, options.max_gap_frames),
+                           LongestFilledRun(track, options.filled_gap_frames));
+  if (run > RequiredRun(options, frame_rate_hz)) return true;
+  const int total =
+      static_cast<int>(track.observations.size()) + MissedFrames(track, options.filled_gap_frames);
+  return options.min_total_frames > 0 && total > RequiredTotal(options, frame_rate_hz);
 }
 
 absl::StatusOr<CountSplit> ApplyCountRule(std::vector<Track> tracks,

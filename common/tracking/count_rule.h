@@ -20,6 +20,9 @@
 //   frames in all, in runs of any length (scaled with the rate as the run). A fruit seen in two
 //   frames from each side of a row, its fragments joined (tracking/fragment_merge.h), is seen in
 //   four frames as METHOD's "more than 3 frames" asks, though in no run of three.
+// - `filled_gap_frames` (ours, 0: off): a gap of at most this many frames between two of a
+//   track's observations is the detector's miss, and its frames count as seen, in the run and
+//   in the total.
 
 #include <vector>
 
@@ -38,6 +41,7 @@ struct CountRuleOptions {
   double reference_rate_hz = 0.0;
   double reference_speed_mps = 0.0;
   int min_total_frames = 0;
+  int filled_gap_frames = 0;
 
   absl::Status Validate() const;
 };

@@ -20,15 +20,45 @@ std::vector<int64_t> FrameSet(const Track& track) {
   return frames;
 }
 
-int LongestConsecutiveRun(const Track& track, int max_gap) {
+namespace {
+
+// A run: successive seen frames at most `max_gap + 1` apart.
+struct Run {
+  int seen = 0;        // frames seen in the run
+  int64_t frames = 0;  // frames from the run's first to its last
+};
+
+std::vector<Run> Runs(const Track& track, int max_gap) {
   const std::vector<int64_t> frames = FrameSet(track);
-  int longest = 0;
-  int run = 0;
+  std::vector<Run> runs;
+  size_t start = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    run = (i > 0 && frames[i] - frames[i - 1] <= max_gap + 1) ? run + 1 : 1;
-    longest = std::max(longest, run);
+    if (i > 0 && frames[i] - frames[i - 1] > max_gap + 1) start = i;
+    if (start == i) runs.emplace_back();
+    runs.back().seen = static_cast<int>(i - start + 1);
+    runs.back().frames = frames[i] - frames[start] + 1;
   }
+  return runs;
+}
+
+}  // namespace
+
+int LongestConsecutiveRun(const Track& track, int max_gap) {
+  int longest = 0;
+  for (const Run& run : Runs(track, max_gap)) longest = std::max(longest, run.seen);
   return longest;
+}
+
+int MissedFrames(const Track& track, int max_fill) {
+  int missed = 0;
+  for (const Run& run : Runs(track, max_fill)) missed += static_cast<int>(run.frames) - run.seen;
+  return missed;
+}
+
+int LongestFilledRun(const Track& track, int max_fill) {
+  int64_t longest = 0;
+  for (const Run& run : Runs(track, max_fill)) longest = std::max(longest, run.frames);
+  return static_cast<int>(longest);
 }
 
 std::optional<Eigen::Vector3d> MeanCentroid(const Track& track) {

@@ -26,6 +26,12 @@ std::vector<int64_t> FrameSet(const Track& track);
 // The most frames seen in one run of the track: successive seen frames at most `max_gap + 1`
 // apart (0: consecutive frame numbers f, f+1, ...); 0 for an empty track.
 int LongestConsecutiveRun(const Track& track, int max_gap = 0);
+// Frames the detector missed inside the track: the frames of each gap of at most `max_fill`
+// frames between two successive seen frames (0: none).
+int MissedFrames(const Track& track, int max_fill);
+// The longest run when those missed frames count as seen: the frames from a run's first to its
+// last, across gaps of at most `max_fill` frames.
+int LongestFilledRun(const Track& track, int max_fill);
 // Mean of the centroids of the observations that have points; nullopt when none has.
 std::optional<Eigen::Vector3d> MeanCentroid(const Track& track);
 int TotalPoints(const Track& track);

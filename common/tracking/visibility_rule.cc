@@ -4,13 +4,22 @@
 
 namespace orchard::tracking {
 
-int WellSeenObservations(const Track& track, double diameter_m, double fx, double min_fraction) {
+int WellSeenObservations(const Track& track, double diameter_m, double fx, double min_fraction,
+                         int filled_gap_frames) {
   constexpr double kPi = 3.14159265358979323846;
   int count = 0;
+  const fusion::Observation* previous = nullptr;  // the last observation, when well seen
   for (const fusion::Observation& o : track.observations) {
-    if (o.depth_m <= 0.0) continue;
-    const double radius_px = 0.5 * fx * diameter_m / o.depth_m;
-    if (o.area_px >= min_fraction * kPi * radius_px * radius_px) ++count;
+    const double radius_px = o.depth_m > 0.0 ? 0.5 * fx * diameter_m / o.depth_m : 0.0;
+    const bool well = o.depth_m > 0.0 && o.area_px >= min_fraction * kPi * radius_px * radius_px;
+    if (well) {
+      ++count;
+      if (previous != nullptr) {
+        const int64_t gap = o.frame - previous->frame - 1;
+        if (gap > 0 && gap <= filled_gap_frames) count += static_cast<int>(gap);
+      }
+    }
+    previous = well ? &o : nullptr;
   }
   return count;
 }

@@ -117,6 +117,49 @@ TEST(CountRuleTest, TotalFramesCountRunsOfAnyLength) {
   EXPECT_FALSE(options.Validate().ok());
 }
 
+TEST(TrackTest, MissedFramesAndFilledRuns) {
+  // 1 2 _ 4 5 _ _ 8, then a gap of three.
+  const Track track = TrackWithFrames(1, {1, 2, 4, 5, 8, 12});
+  EXPECT_EQ(MissedFrames(track, 0), 0);
+  EXPECT_EQ(MissedFrames(track, 1), 1);
+  EXPECT_EQ(MissedFrames(track, 2), 3);
+  EXPECT_EQ(MissedFrames(track, 3), 6);
+  EXPECT_EQ(LongestFilledRun(track, 0), 2);
+  EXPECT_EQ(LongestFilledRun(track, 1), 5);
+  EXPECT_EQ(LongestFilledRun(track, 2), 8);
+  EXPECT_EQ(LongestFilledRun(track, 3), 12);
+  EXPECT_EQ(MissedFrames(Track{}, 1), 0);
+  EXPECT_EQ(LongestFilledRun(Track{}, 1), 0);
+  EXPECT_EQ(LongestFilledRun(TrackWithFrames(2, {7}), 1), 1);
+}
+
+TEST(CountRuleTest, FilledGapsCountAsSeen) {
+  // A fruit in view for four frames whose second the detector missed.
+  const Track missed_once = TrackWithFrames(0, {1, 3, 4});
+  CountRuleOptions options;
+  options.min_consecutive_frames = 3;
+  EXPECT_FALSE(PassesCountRule(missed_once, options));
+  options.filled_gap_frames = 1;
+  EXPECT_TRUE(PassesCountRule(missed_once, options));
+  // max_gap_frames bridges the gap but counts only the frames seen.
+  options.filled_gap_frames = 0;
+  options.max_gap_frames = 1;
+  EXPECT_FALSE(PassesCountRule(missed_once, options));
+  // Three frames in a row stay three: nothing to fill.
+  options.max_gap_frames = 0;
+  options.filled_gap_frames = 1;
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 3}), options));
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {1, 2, 5}), options));  // a gap of two
+  // In the total too: two frames from each side of a row, one of them missed.
+  options.min_consecutive_frames = 2;
+  options.min_total_frames = 3;
+  EXPECT_TRUE(PassesCountRule(TrackWithFrames(0, {10, 12, 150}), options));
+  options.filled_gap_frames = 0;
+  EXPECT_FALSE(PassesCountRule(TrackWithFrames(0, {10, 12, 150}), options));
+  options.filled_gap_frames = -1;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(CountRuleTest, SplitKeepsOrderAndReports) {
   std::vector<Track> tracks = {TrackWithFrames(10, {0, 1, 2, 3, 4}), TrackWithFrames(11, {3}),
                                TrackWithFrames(12, {5, 6, 7, 8}), TrackWithFrames(13, {1, 2})};

@@ -32,6 +32,24 @@ TEST(VisibilityRuleTest, CountsObservationsShowingEnoughOfTheFruit) {
   EXPECT_EQ(WellSeenObservations(Track{}, diameter, fx, 0.3), 0);
 }
 
+TEST(VisibilityRuleTest, AGapBetweenWellSeenObservationsCountsWhenFilled) {
+  const double fx = 700.0, diameter = 0.07;
+  const double disc = M_PI * 14.0 * 14.0;
+  auto at = [&](int64_t frame, double share) {
+    fusion::Observation o = ObservationOf(static_cast<int>(share * disc), 1.75);
+    o.frame = frame;
+    return o;
+  };
+  Track track;
+  // Well seen in 1, 3 and 4 (the detector missed 2), a sliver in 5, well seen in 7 and 10.
+  track.observations = {at(1, 0.9), at(3, 0.8), at(4, 0.7), at(5, 0.1), at(7, 0.9), at(10, 0.9)};
+  EXPECT_EQ(WellSeenObservations(track, diameter, fx, 0.3), 5);
+  EXPECT_EQ(WellSeenObservations(track, diameter, fx, 0.3, 1), 6);
+  // Gap 4 -> 7 has the sliver in it; 7 -> 10 is a gap of two.
+  EXPECT_EQ(WellSeenObservations(track, diameter, fx, 0.3, 2), 8);
+  EXPECT_EQ(WellSeenObservations(Track{}, diameter, fx, 0.3, 1), 0);
+}
+
 TEST(VisibilityRuleTest, AFloorOnTheDiameterTurnsSliversOfAnUndersizedFruitBack) {
   // A 7 cm fruit seen only in part, sized 4 cm from that part: its masks of 0.2 of the true disc
   // look like 0.6 of the small one. With the session's median (7.2 cm) x 0.9 as a floor they
