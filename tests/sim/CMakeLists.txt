@@ -4,6 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(orchard_sim
   camera_renderer.cc
   default_rig.cc
+  detection_table.cc
   fruit_masks.cc
   gps_model.cc
   ground_truth.cc
@@ -24,7 +25,7 @@ add_library(orchard_sim
 target_include_directories(orchard_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(orchard_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(orchard_sim
-  PUBLIC orchard_geometry Eigen3::Eigen absl::status absl::statusor absl::strings
+  PUBLIC orchard_geometry Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
          opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE Rosbag::storage TBB::tbb)
 orchard_warnings(orchard_sim)

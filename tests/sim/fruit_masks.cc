@@ -77,6 +77,10 @@ FruitMasks MakeFruitMasks(const CameraFrame& frame, const OrchardModel& model,
     if (group_label[root] == 0) group_label[root] = next++;
     group_label[i] = group_label[root];
   }
+  out.label_fruits.resize(next - 1);
+  for (size_t i = 0; i < detected.size(); ++i) {
+    out.label_fruits[group_label[i] - 1].push_back(detected[i]->fruit);
+  }
   // Each detection: its visible pixels, grown (leakage) or shrunk (noise) at the boundary.
   for (size_t i = 0; i < detected.size(); ++i) {
     const FruitView& view = *detected[i];
@@ -117,6 +121,7 @@ FruitMasks MakeFruitMasks(const CameraFrame& frame, const OrchardModel& model,
           cv::Size(static_cast<int>(r), static_cast<int>(r * (0.7 + 0.5 * HashUniform(k + 2)))),
           360.0 * HashUniform(k + 3), 0, 360, cv::Scalar(255), cv::FILLED);
       Paint(blob, cv::Rect(0, 0, size.width, size.height), next++, out.labels);
+      out.label_fruits.emplace_back();
       ++out.false_positives;
       break;
     }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "camera_renderer.h"
 #include "knobs.h"
@@ -11,6 +12,9 @@ namespace orchard::sim {
 
 struct FruitMasks {
   cv::Mat labels;  // CV_16U: 0 background, k = detection k
+  // At [k - 1]: the model fruit indices of detection k (more than one when merged; none for a
+  // false positive).
+  std::vector<std::vector<int>> label_fruits;
   int detections = 0;
   int missed = 0;
   int false_positives = 0;

@@ -7,13 +7,16 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
+#include "absl/strings/str_split.h"
 #include "camera_renderer.h"
 #include "default_rig.h"
 #include "fruit_masks.h"
@@ -340,6 +343,72 @@ TEST(OrchardModelTest, FruitCountsClustersAndDrops) {
 
 // --- the binary: outputs, schema, determinism ---
 
+// Each row of the detections table is a label of that stamp's /fruit_masks image: its area and
+// pixel mean, and fruit ids of the session's ground truth. Returns the rows read.
+int ExpectDetectionsMatchMasks(const std::string& bag_path, const std::string& csv,
+                               const nlohmann::json& session) {
+  struct Label {
+    double u = 0, v = 0;
+    int64_t area = 0;
+  };
+  std::map<std::pair<int, int>, Label> labels;  // (image, label)
+  std::vector<double> stamps;
+  rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("/fruit_masks"))) {
+    const auto image = m.instantiate<sensor_msgs::Image>();
+    const int index = static_cast<int>(stamps.size());
+    stamps.push_back(image->header.stamp.toSec());
+    for (uint32_t y = 0; y < image->height; ++y) {
+      for (uint32_t x = 0; x < image->width; ++x) {
+        uint16_t k;
+        std::memcpy(&k, image->data.data() + y * image->step + 2 * x, 2);
+        if (k == 0) continue;
+        Label& l = labels[{index, k}];
+        l.u += x;
+        l.v += y;
+        ++l.area;
+      }
+    }
+  }
+  std::set<std::string> ids;
+  for (const auto& fruit : session["fruits"]) ids.insert(fruit["id"].get<std::string>());
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "image,stamp,label,u,v,area_px,fruits");
+  int rows = 0, false_positives = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = absl::StrSplit(line, ',');
+    if (f.size() != 7u) {
+      ADD_FAILURE() << line;
+      continue;
+    }
+    ++rows;
+    const int image = std::stoi(f[0]);
+    if (image < 0 || image >= static_cast<int>(stamps.size())) {
+      ADD_FAILURE() << "no such image: " << line;
+      continue;
+    }
+    EXPECT_NEAR(std::stod(f[1]), stamps[image], 1e-6) << line;
+    const auto it = labels.find({image, std::stoi(f[2])});
+    if (it == labels.end()) {
+      ADD_FAILURE() << "no such label in the masks: " << line;
+      continue;
+    }
+    const Label& l = it->second;
+    EXPECT_EQ(std::stoll(f[5]), l.area) << line;
+    EXPECT_NEAR(std::stod(f[3]), l.u / l.area, 1e-3) << line;
+    EXPECT_NEAR(std::stod(f[4]), l.v / l.area, 1e-3) << line;
+    if (f[6].empty()) ++false_positives;
+    for (const absl::string_view id : absl::StrSplit(f[6], ';', absl::SkipEmpty())) {
+      EXPECT_TRUE(ids.count(std::string(id))) << line;
+    }
+  }
+  EXPECT_EQ(static_cast<size_t>(rows), labels.size()) << "every label has a row";
+  EXPECT_LT(false_positives, rows);
+  return rows;
+}
+
 TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
   const std::string a = TempDir("a");
   const std::string b = TempDir("b");
@@ -456,6 +525,11 @@ TEST(OrchardSimBinaryTest, WritesTheInterfaceAndIsDeterministic) {
   EXPECT_EQ(image_stamps, mask_stamps);
   EXPECT_GT(image_stamps.size(), 10u);
   bag.close();
+  const std::string detections = ReadFile(a + "/session_0_2024-07-19_detections.csv");
+  EXPECT_EQ(detections, ReadFile(b + "/session_0_2024-07-19_detections.csv"));
+  EXPECT_GT(
+      ExpectDetectionsMatchMasks(a + "/session_0_2024-07-19.bag", detections, json["sessions"][0]),
+      10);
   std::filesystem::remove_all(a);
   std::filesystem::remove_all(b);
 }

@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "camera_renderer.h"
 #include "default_rig.h"
+#include "detection_table.h"
 #include "fruit_masks.h"
 #include "geometry/pose_interpolation.h"
 #include "geometry/rig_calibration.h"
@@ -171,6 +172,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
     const std::string bag_path = options.out_dir + "/" + bag_name;
     SessionBag bag;
     if (absl::Status status = bag.Open(bag_path); !status.ok()) return status;
+    std::string detections = DetectionCsvHeader();
     const double t0 = static_cast<double>(EpochSeconds(world.date)) + 14 * 3600 + 600 * s;
 
     bag.WriteStaticTransforms(t0, {{"body", "camera", published.body_from_camera},
@@ -256,6 +258,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
           if (knobs.masks > 0) {
             FruitMasks masks = MakeFruitMasks(frame, model, knobs, typical_radius_px, key);
             bag.WriteMasks(image_stamp, masks.labels);
+            AppendDetectionRows(i, image_stamp, masks, model, detections);
             mask_labels = masks.labels;
           }
           if (s == options.frames_session && !options.frames_dir.empty()) {
@@ -289,6 +292,13 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
       summary.fruits_observable += fruit.observable ? 1 : 0;
       ++summary.fruits_total;
       truth.fruits.push_back(fruit);
+    }
+    if (knobs.masks > 0) {
+      const std::string detections_path =
+          absl::StrCat(options.out_dir, "/session_", s, "_", world.date, "_detections.csv");
+      if (absl::Status status = WriteText(detections_path, detections); !status.ok()) {
+        return status;
+      }
     }
     summary.bags.push_back(bag_path);
     summary.bag_bytes.push_back(std::filesystem::file_size(bag_path, error));
