@@ -63,12 +63,14 @@ int RequiredTotal(const CountRuleOptions& options, double frame_rate_hz) {
 }
 
 bool PassesCountRule(const Track& track, const CountRuleOptions& options, double frame_rate_hz) {
-  const int run = std::max(LongestConsecutiveRun(track, options.max_gap_frames),
-                           LongestFilledRun(track, options.filled_gap_frames));
+  const int fill = options.filled_gap_frames;
+  int run = LongestConsecutiveRun(track, options.max_gap_frames);
+  if (fill > 0) run = std::max(run, LongestFilledRun(track, fill));
   if (run > RequiredRun(options, frame_rate_hz)) return true;
+  if (options.min_total_frames <= 0) return false;
   const int total =
-      static_cast<int>(track.observations.size()) + MissedFrames(track, options.filled_gap_frames);
-  return options.min_total_frames > 0 && total > RequiredTotal(options, frame_rate_hz);
+      static_cast<int>(track.observations.size()) + (fill > 0 ? MissedFrames(track, fill) : 0);
+  return total > RequiredTotal(options, frame_rate_hz);
 }
 
 absl::StatusOr<CountSplit> ApplyCountRule(std::vector<Track> tracks,
