@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Which true fruit each counted fruit's masks belong to, from the simulator's detection table.
 
-Usage: track_purity.py SIM_DIR ORCHARD_DB [--list]
+Usage: track_purity.py SIM_DIR ORCHARD_DB [--list] [--dropped]
 
 SIM_DIR holds orchard-sim's ground_truth.json and session_<k>_<date>_detections.csv (one row per
 mask of /fruit_masks with the fruit ids it covers); ORCHARD_DB is the SQLite file of an orchardd
@@ -13,6 +13,10 @@ observation is matched to the detection of the same image stamp whose pixel mean
 - an observable true fruit is *found* (one counted fruit is its), *duplicated* (more than one),
   *absorbed* (its masks are in counted fruits, all of them another fruit's), or *dropped* (none of
   its masks is in a counted fruit: the count rules removed its tracks, or it was never detected).
+With --dropped, for the dropped fruit that were detected: how many of their single-fruit masks
+cover 30 % of the true disc (area_px / full_px), how many the true visible pixels do
+(visible_px / full_px), and their true diameter against the session's diameter floor of the
+visibility rule (0.8 x the median stored diameter).
 """
 import collections
 import csv
@@ -25,12 +29,16 @@ import sys
 
 def load_detections(path):
     by_stamp = collections.defaultdict(list)
+    single = collections.defaultdict(list)  # fruit -> (area_px, visible_px, full_px)
     with open(path) as f:
         for row in csv.DictReader(f):
             fruits = [x for x in row['fruits'].split(';') if x]
             by_stamp[round(float(row['stamp']), 3)].append(
                 (float(row['u']), float(row['v']), fruits))
-    return by_stamp
+            if len(fruits) == 1 and 'full_px' in row:
+                single[fruits[0]].append(
+                    (int(row['area_px']), int(row['visible_px']), int(row['full_px'])))
+    return by_stamp, single
 
 
 def match(by_stamp, stamp, u, v):
@@ -43,8 +51,8 @@ def match(by_stamp, stamp, u, v):
     return None if best is None else best[1]
 
 
-def session_report(truth_session, detections_path, db, listing):
-    by_stamp = load_detections(detections_path)
+def session_report(truth_session, detections_path, db, listing, dropped_detail):
+    by_stamp, single = load_detections(detections_path)
     row = db.execute("select id from sessions where date=? order by id desc",
                      (truth_session['date'],)).fetchone()
     if row is None:
@@ -83,6 +91,7 @@ def session_report(truth_session, detections_path, db, listing):
             if t != main:
                 owners[t][('other', fid)] += n
     fate = collections.Counter()
+    dropped = []
     for t in observable:
         own = [k for k in owners.get(t, {}) if not isinstance(k, tuple)]
         other = [k for k in owners.get(t, {}) if isinstance(k, tuple)]
@@ -93,7 +102,30 @@ def session_report(truth_session, detections_path, db, listing):
         if listing and kind != 'found':
             print(f"  {truth_session['date']} {t} {kind}: masks {detected[t]}, "
                   f"counted fruits {len(own)}, in others {len(other)}")
+        if dropped_detail and kind == 'dropped (detected)':
+            dropped.append(t)
+    if dropped_detail:
+        report_dropped(truth_session, dropped, single, db, sid)
     return stats, fate, len(observable)
+
+
+def report_dropped(truth_session, dropped, single, db, sid):
+    diameters = sorted(d for (d,) in db.execute(
+        "select diameter_m from fruits where session_id=? and diameter_m is not null", (sid,)))
+    floor = 0.8 * diameters[len(diameters) // 2] if diameters else 0.0
+    true_d = {f['id']: f['diameter_m'] for f in truth_session['fruits']}
+    bins = collections.Counter()
+    for t in dropped:
+        masks = single.get(t, [])
+        by_mask = sum(1 for a, v, full in masks if full > 0 and a >= 0.3 * full)
+        by_truth = sum(1 for a, v, full in masks if full > 0 and v >= 0.3 * full)
+        bins[('masks cover 30 % of the true disc in >= 4' if by_mask >= 4 else
+              'masks cover it in < 4',
+              'true visible >= 30 % in >= 4' if by_truth >= 4 else 'true visible in < 4',
+              'true diameter under the floor' if true_d[t] < floor else 'true diameter >= floor')] += 1
+    print(f"   dropped, detected: {len(dropped)}; floor {100 * floor:.1f} cm")
+    for key, n in sorted(bins.items()):
+        print(f"     {n:4d}  {'; '.join(key)}")
 
 
 def main():
@@ -101,6 +133,7 @@ def main():
         sys.exit(__doc__)
     sim, db_path = sys.argv[1], sys.argv[2]
     listing = '--list' in sys.argv[3:]
+    dropped_detail = '--dropped' in sys.argv[3:]
     truth = json.load(open(os.path.join(sim, 'ground_truth.json')))
     db = sqlite3.connect(db_path)
     for k, session in enumerate(truth['sessions']):
@@ -108,7 +141,7 @@ def main():
         if not paths:
             print(f"S{k + 1} {session['date']}: no detection table (simulated before it existed)")
             continue
-        report = session_report(session, paths[0], db, listing)
+        report = session_report(session, paths[0], db, listing, dropped_detail)
         if report is None:
             print(f"S{k + 1} {session['date']}: not in the database")
             continue

@@ -9,7 +9,9 @@
 
 namespace orchard::sim {
 
-std::string DetectionCsvHeader() { return "image,stamp,label,u,v,area_px,fruits\n"; }
+std::string DetectionCsvHeader() {
+  return "image,stamp,label,u,v,area_px,visible_px,full_px,depth_m,fruits\n";
+}
 
 void AppendDetectionRows(int image, double stamp, const FruitMasks& masks,
                          const OrchardModel& model, std::string& csv) {
@@ -32,7 +34,9 @@ void AppendDetectionRows(int image, double stamp, const FruitMasks& masks,
     for (int f : masks.label_fruits[k - 1]) ids.push_back(model.fruits[f].id);
     absl::StrAppend(&csv, image, ",", absl::StrFormat("%.6f", stamp), ",", k, ",",
                     absl::StrFormat("%.3f,%.3f", sum_u[k] / area[k], sum_v[k] / area[k]), ",",
-                    area[k], ",", absl::StrJoin(ids, ";"), "\n");
+                    area[k], ",", masks.label_visible_px[k - 1], ",", masks.label_full_px[k - 1],
+                    ",", absl::StrFormat("%.4f", masks.label_depth_m[k - 1]), ",",
+                    absl::StrJoin(ids, ";"), "\n");
   }
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 
 // The simulated detector's ground truth, one CSV row per detection of a frame:
-// `image,stamp,label,u,v,area_px,fruits`. `u, v` is the mean of the detection's pixels in the
-// `/fruit_masks` image (x right, y down, pixel centres at integers), `fruits` the fruit ids it
-// covers, `;`-separated (two or more: merged; empty: a false positive). A detection whose pixels
-// were all painted over by another has no row.
+// `image,stamp,label,u,v,area_px,visible_px,full_px,depth_m,fruits`. `u, v` is the mean of the
+// detection's pixels in the `/fruit_masks` image (x right, y down, pixel centres at integers),
+// `visible_px` / `full_px` the true visible and unoccluded pixels of its fruits (0 for a false
+// positive), `depth_m` the first fruit's centre depth, `fruits` the fruit ids it covers,
+// `;`-separated (two or more: merged; empty: a false positive). A detection whose pixels were all
+// painted over by another has no row.
 
 #include <string>
 

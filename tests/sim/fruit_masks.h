@@ -15,6 +15,10 @@ struct FruitMasks {
   // At [k - 1]: the model fruit indices of detection k (more than one when merged; none for a
   // false positive).
   std::vector<std::vector<int>> label_fruits;
+  // At [k - 1]: the sum over those fruits of their visible and unoccluded pixels
+  // (FruitView::visible_px, full_px) and the first one's centre depth, metres (0: none).
+  std::vector<int> label_visible_px, label_full_px;
+  std::vector<double> label_depth_m;
   int detections = 0;
   int missed = 0;
   int false_positives = 0;

@@ -375,11 +375,11 @@ int ExpectDetectionsMatchMasks(const std::string& bag_path, const std::string& c
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "image,stamp,label,u,v,area_px,fruits");
+  EXPECT_EQ(line, "image,stamp,label,u,v,area_px,visible_px,full_px,depth_m,fruits");
   int rows = 0, false_positives = 0;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = absl::StrSplit(line, ',');
-    if (f.size() != 7u) {
+    if (f.size() != 10u) {
       ADD_FAILURE() << line;
       continue;
     }
@@ -399,8 +399,17 @@ int ExpectDetectionsMatchMasks(const std::string& bag_path, const std::string& c
     EXPECT_EQ(std::stoll(f[5]), l.area) << line;
     EXPECT_NEAR(std::stod(f[3]), l.u / l.area, 1e-3) << line;
     EXPECT_NEAR(std::stod(f[4]), l.v / l.area, 1e-3) << line;
-    if (f[6].empty()) ++false_positives;
-    for (const absl::string_view id : absl::StrSplit(f[6], ';', absl::SkipEmpty())) {
+    const int visible = std::stoi(f[6]), full = std::stoi(f[7]);
+    if (f[9].empty()) {
+      ++false_positives;
+      EXPECT_EQ(full, 0) << line;
+    } else {
+      // The mask is the visible pixels grown or eroded by a pixel or two.
+      EXPECT_GT(visible, 0) << line;
+      EXPECT_LE(visible, full) << line;
+      EXPECT_GT(std::stod(f[8]), 0.3) << line;
+    }
+    for (const absl::string_view id : absl::StrSplit(f[9], ';', absl::SkipEmpty())) {
       EXPECT_TRUE(ids.count(std::string(id))) << line;
     }
   }
