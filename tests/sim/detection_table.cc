@@ -15,7 +15,7 @@ std::string DetectionCsvHeader() {
 
 void AppendDetectionRows(int image, double stamp, const FruitMasks& masks,
                          const OrchardModel& model, std::string& csv) {
-  const size_t labels = masks.label_fruits.size();
+  const size_t labels = masks.label_truth.size();
   std::vector<double> sum_u(labels + 1, 0.0), sum_v(labels + 1, 0.0);
   std::vector<int64_t> area(labels + 1, 0);
   for (int y = 0; y < masks.labels.rows; ++y) {
@@ -30,13 +30,13 @@ void AppendDetectionRows(int image, double stamp, const FruitMasks& masks,
   }
   for (size_t k = 1; k <= labels; ++k) {
     if (area[k] == 0) continue;
+    const FruitMasks::LabelTruth& truth = masks.label_truth[k - 1];
     std::vector<std::string> ids;
-    for (int f : masks.label_fruits[k - 1]) ids.push_back(model.fruits[f].id);
+    for (int f : truth.fruits) ids.push_back(model.fruits[f].id);
     absl::StrAppend(&csv, image, ",", absl::StrFormat("%.6f", stamp), ",", k, ",",
                     absl::StrFormat("%.3f,%.3f", sum_u[k] / area[k], sum_v[k] / area[k]), ",",
-                    area[k], ",", masks.label_visible_px[k - 1], ",", masks.label_full_px[k - 1],
-                    ",", absl::StrFormat("%.4f", masks.label_depth_m[k - 1]), ",",
-                    absl::StrJoin(ids, ";"), "\n");
+                    area[k], ",", truth.visible_px, ",", truth.full_px, ",",
+                    absl::StrFormat("%.4f", truth.depth_m), ",", absl::StrJoin(ids, ";"), "\n");
   }
 }
 

@@ -77,16 +77,13 @@ FruitMasks MakeFruitMasks(const CameraFrame& frame, const OrchardModel& model,
     if (group_label[root] == 0) group_label[root] = next++;
     group_label[i] = group_label[root];
   }
-  out.label_fruits.resize(next - 1);
-  out.label_visible_px.assign(next - 1, 0);
-  out.label_full_px.assign(next - 1, 0);
-  out.label_depth_m.assign(next - 1, 0.0);
+  out.label_truth.resize(next - 1);
   for (size_t i = 0; i < detected.size(); ++i) {
-    const int k = group_label[i] - 1;
-    if (out.label_fruits[k].empty()) out.label_depth_m[k] = detected[i]->depth_m;
-    out.label_fruits[k].push_back(detected[i]->fruit);
-    out.label_visible_px[k] += detected[i]->visible_px;
-    out.label_full_px[k] += detected[i]->full_px;
+    FruitMasks::LabelTruth& truth = out.label_truth[group_label[i] - 1];
+    if (truth.fruits.empty()) truth.depth_m = detected[i]->depth_m;
+    truth.fruits.push_back(detected[i]->fruit);
+    truth.visible_px += detected[i]->visible_px;
+    truth.full_px += detected[i]->full_px;
   }
   // Each detection: its visible pixels, grown (leakage) or shrunk (noise) at the boundary.
   for (size_t i = 0; i < detected.size(); ++i) {
@@ -128,10 +125,7 @@ FruitMasks MakeFruitMasks(const CameraFrame& frame, const OrchardModel& model,
           cv::Size(static_cast<int>(r), static_cast<int>(r * (0.7 + 0.5 * HashUniform(k + 2)))),
           360.0 * HashUniform(k + 3), 0, 360, cv::Scalar(255), cv::FILLED);
       Paint(blob, cv::Rect(0, 0, size.width, size.height), next++, out.labels);
-      out.label_fruits.emplace_back();
-      out.label_visible_px.push_back(0);
-      out.label_full_px.push_back(0);
-      out.label_depth_m.push_back(0.0);
+      out.label_truth.emplace_back();
       ++out.false_positives;
       break;
     }

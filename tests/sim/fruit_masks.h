@@ -12,13 +12,15 @@ namespace orchard::sim {
 
 struct FruitMasks {
   cv::Mat labels;  // CV_16U: 0 background, k = detection k
-  // At [k - 1]: the model fruit indices of detection k (more than one when merged; none for a
-  // false positive).
-  std::vector<std::vector<int>> label_fruits;
-  // At [k - 1]: the sum over those fruits of their visible and unoccluded pixels
-  // (FruitView::visible_px, full_px) and the first one's centre depth, metres (0: none).
-  std::vector<int> label_visible_px, label_full_px;
-  std::vector<double> label_depth_m;
+  // What detection k shows, at [k - 1].
+  struct LabelTruth {
+    std::vector<int> fruits;  // model fruit indices: more than one when merged, none for a false
+                              // positive
+    int visible_px = 0;       // the sum of their FruitView::visible_px
+    int full_px = 0;          // and of their FruitView::full_px
+    double depth_m = 0.0;     // the first one's centre depth (0: none)
+  };
+  std::vector<LabelTruth> label_truth;
   int detections = 0;
   int missed = 0;
   int false_positives = 0;
