@@ -167,7 +167,8 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
     truth.duration_s = duration;
     truth.world_from_odom = geometry::GravityAligned(trajectory.WorldFromBody(0.0));
     const geometry::Pose odom_from_world = truth.world_from_odom.inverse();
-    const std::string bag_name = absl::StrCat("session_", s, "_", world.date, ".bag");
+    const std::string stem = absl::StrCat("session_", s, "_", world.date);
+    const std::string bag_name = stem + ".bag";
     truth.bags.push_back(bag_name);
     const std::string bag_path = options.out_dir + "/" + bag_name;
     SessionBag bag;
@@ -294,8 +295,7 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
       truth.fruits.push_back(fruit);
     }
     if (knobs.masks > 0) {
-      const std::string detections_path =
-          absl::StrCat(options.out_dir, "/session_", s, "_", world.date, "_detections.csv");
+      const std::string detections_path = options.out_dir + "/" + stem + "_detections.csv";
       if (absl::Status status = WriteText(detections_path, detections); !status.ok()) {
         return status;
       }
