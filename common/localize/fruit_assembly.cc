@@ -133,8 +133,8 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     std::vector<bool> is_short;
     std::vector<std::optional<Eigen::Vector3d>> centers;
     for (const tracking::Track& t : tracks) {
-      is_short.push_back(tracking::IsFragment(
-          t, tracking::PassesCountRule(t, passing, count_rate), options.fragment_merge));
+      is_short.push_back(tracking::IsFragment(t, tracking::PassesCountRule(t, passing, count_rate),
+                                              options.fragment_merge));
       centers.push_back(tracking::MeanCentroid(t));
     }
     ORCHARD_ASSIGN_OR_RETURN(
@@ -231,8 +231,8 @@ absl::Status MergeOverlappingFruits(const LocalizeOptions& options,
 }
 
 // The visibility rule (PipelineOptions::min_visible_fraction) on the sized tracks, in place.
-void ApplyVisibilityRule(const PipelineOptions& options, double fx, LocalizeSummary& summary,
-                         std::vector<sizing::SizeEstimate>& sizes,
+void ApplyVisibilityRule(const PipelineOptions& options, const AssemblyInput& input,
+                         LocalizeSummary& summary, std::vector<sizing::SizeEstimate>& sizes,
                          std::vector<Eigen::Vector3d>& positions,
                          std::vector<tracking::Track>& tracks) {
   std::vector<double> diameters;
@@ -243,10 +243,12 @@ void ApplyVisibilityRule(const PipelineOptions& options, double fx, LocalizeSumm
       tracking::DiameterFloor(std::move(diameters), options.visible_diameter_floor);
   size_t out = 0;
   for (size_t i = 0; i < tracks.size(); ++i) {
+    const tracking::DiscImage image{&input.camera, &input.views, positions[i]};
     if (sizes[i].diameter_m &&
         tracking::WellSeenObservations(
-            tracks[i], std::max(*sizes[i].diameter_m, floor_m), fx, options.min_visible_fraction,
-            options.visible_filled_gap_frames) < options.min_visible_frames) {
+            tracks[i], std::max(*sizes[i].diameter_m, floor_m), input.camera.fx,
+            options.min_visible_fraction, options.visible_filled_gap_frames,
+            options.visible_disc_in_image ? &image : nullptr) < options.min_visible_frames) {
       ++summary.tracks_dropped_by_visibility;
       continue;
     }
@@ -296,7 +298,7 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
         pipeline.visible_filled_gap_frames =
             std::max(pipeline.visible_filled_gap_frames, options.small_fruit.filled_gap_frames);
       }
-      ApplyVisibilityRule(pipeline, input.camera.fx, summary, sizes, positions, kept);
+      ApplyVisibilityRule(pipeline, input, summary, sizes, positions, kept);
     }
 
     ORCHARD_RETURN_IF_ERROR(timer.Begin("refine", 0.6));

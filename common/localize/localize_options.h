@@ -88,6 +88,11 @@ struct PipelineOptions {
   // +1.3 / -7.8 / -2.6 %, 0.9 +0.0 / -9.8 / -3.9 % (it also drops observable fruits that are
   // sized small).
   double visible_diameter_floor = 0.8;
+  // (ours) Only the part of the rule's disc inside the image counts (tracking::DiscImage): a
+  // fruit entering or leaving the image is cut by its edge, not hidden, and the simulator's
+  // observable fruit are measured so. Left off: the tuning seeds' sum of absolute session
+  // errors went from 24.0 to 26.9 points (s11f 07-19 -2.5 -> -1.8 %, row 404 +5.9 -> +7.0 %).
+  bool visible_disc_in_image = false;
   // Tracks whose observations all lack LiDAR points have no position: dropped (counted in the
   // summary as "no position").
   absl::Status Validate() const;

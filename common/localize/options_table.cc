@@ -198,6 +198,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.min_visible_frames", &o.pipeline.min_visible_frames},
       {"pipeline.visible_filled_gap_frames", &o.pipeline.visible_filled_gap_frames},
       {"pipeline.visible_diameter_floor", &o.pipeline.visible_diameter_floor},
+      {"pipeline.visible_disc_in_image", &o.pipeline.visible_disc_in_image},
       {"small_fruit.max_session_diameter_m", &o.small_fruit.max_session_diameter_m},
       {"small_fruit.min_total_frames", &o.small_fruit.min_total_frames},
       {"small_fruit.min_visible_frames", &o.small_fruit.min_visible_frames},

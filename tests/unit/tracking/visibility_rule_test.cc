@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace orchard::tracking {
 namespace {
@@ -65,6 +66,65 @@ TEST(VisibilityRuleTest, AFloorOnTheDiameterTurnsSliversOfAnUndersizedFruitBack)
   EXPECT_EQ(WellSeenObservations(track, std::max(0.04, floor), fx, 0.3), 0);
   EXPECT_EQ(DiameterFloor({}, 0.9), 0.0);
   EXPECT_EQ(DiameterFloor({0.05, 0.06}, 1.0), 0.06);
+}
+
+// The reference: every pixel centre within the radius, counted one by one.
+double BruteForceShare(const Eigen::Vector2d& c, double r, int width, int height) {
+  int64_t all = 0, inside = 0;
+  for (int y = static_cast<int>(std::floor(c.y() - r)) - 1; y <= c.y() + r + 1; ++y) {
+    for (int x = static_cast<int>(std::floor(c.x() - r)) - 1; x <= c.x() + r + 1; ++x) {
+      if ((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y()) > r * r) continue;
+      ++all;
+      if (x >= 0 && y >= 0 && x < width && y < height) ++inside;
+    }
+  }
+  return all == 0 ? -1.0 : static_cast<double>(inside) / static_cast<double>(all);
+}
+
+TEST(VisibilityRuleTest, DiscShareInImageCountsThePixelsInside) {
+  EXPECT_DOUBLE_EQ(DiscShareInImage({100.0, 50.0}, 14.0, 200, 100), 1.0);
+  EXPECT_DOUBLE_EQ(DiscShareInImage({-0.5, 50.0}, 14.0, 200, 100), 0.5);
+  EXPECT_DOUBLE_EQ(DiscShareInImage({199.5, 50.0}, 14.0, 200, 100), 0.5);
+  EXPECT_DOUBLE_EQ(DiscShareInImage({-0.5, -0.5}, 14.0, 200, 100), 0.25);
+  EXPECT_DOUBLE_EQ(DiscShareInImage({-30.0, 50.0}, 14.0, 200, 100), 0.0);
+  EXPECT_DOUBLE_EQ(DiscShareInImage({10.3, 20.7}, 0.2, 200, 100), 1.0);
+  EXPECT_DOUBLE_EQ(DiscShareInImage({-3.0, 20.7}, 0.2, 200, 100), 0.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-20.0, 220.0), v(-20.0, 120.0), r(0.75, 30.0);
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector2d c(u(rng), v(rng));
+    const double radius = r(rng);
+    EXPECT_DOUBLE_EQ(DiscShareInImage(c, radius, 200, 100), BruteForceShare(c, radius, 200, 100))
+        << c.transpose() << " r " << radius;
+  }
+}
+
+TEST(VisibilityRuleTest, AFruitCutByTheImageEdgeIsNotASliverWithTheImage) {
+  // The 7 cm fruit at 1.75 m (radius 14 px) centred on the image's left edge: half of it lies in
+  // the image, and its masks show 0.35 of that half.
+  geometry::CameraModel camera;
+  camera.width = 200;
+  camera.height = 100;
+  camera.fx = camera.fy = 700.0;
+  camera.cx = 100.0;
+  camera.cy = 50.0;
+  const std::vector<fusion::CameraView> views = {{0, 0.0}, {1, 0.1}, {2, 0.2}, {3, 0.3}};
+  const Eigen::Vector3d centre((-0.5 - camera.cx) / camera.fx * 1.75, 0.0, 1.75);
+  const double half_disc = 0.5 * M_PI * 14.0 * 14.0;
+  Track track;
+  for (int64_t frame = 0; frame < 4; ++frame) {
+    track.observations.push_back(ObservationOf(static_cast<int>(0.35 * half_disc), 1.75));
+    track.observations.back().frame = frame;
+  }
+  const DiscImage image{&camera, &views, centre};
+  EXPECT_EQ(WellSeenObservations(track, 0.07, camera.fx, 0.3), 0);
+  EXPECT_EQ(WellSeenObservations(track, 0.07, camera.fx, 0.3, 0, &image), 4);
+  // A frame without a view draws the whole disc.
+  track.observations.back().frame = 9;
+  EXPECT_EQ(WellSeenObservations(track, 0.07, camera.fx, 0.3, 0, &image), 3);
+  // Inside the image the disc is whole either way.
+  const DiscImage middle{&camera, &views, Eigen::Vector3d(0.0, 0.0, 1.75)};
+  EXPECT_EQ(WellSeenObservations(track, 0.07, camera.fx, 0.3, 0, &middle), 0);
 }
 
 }  // namespace
