@@ -135,6 +135,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"tracking.fallback_to_mask_iou", &o.tracking.fallback_to_mask_iou},
       {"tracking.reference_observations", &o.tracking.reference_observations},
       {"tracking.min_footprint_coverage", &o.tracking.min_footprint_coverage},
+      {"tracking.max_centroid_distance_m", &o.tracking.max_centroid_distance_m},
       {"sphere_merge.max_distance_fraction", &o.sphere_merge.max_distance_fraction},
       {"sphere_merge.max_shared_distance_fraction", &o.sphere_merge.max_shared_distance_fraction},
       {"sphere_merge.max_shared_span_fraction", &o.sphere_merge.max_shared_span_fraction},

@@ -75,6 +75,13 @@ Reference ReferenceOf(const Track& track, const geometry::CameraModel& camera,
   return reference;
 }
 
+const fusion::Observation* LatestWithPoints(const Track& track) {
+  for (auto it = track.observations.rbegin(); it != track.observations.rend(); ++it) {
+    if (it->HasPoints()) return &*it;
+  }
+  return nullptr;
+}
+
 absl::Status CheckObservation(const fusion::Observation& o, int64_t frame) {
   if (o.frame != frame) {
     return absl::InvalidArgumentError(
@@ -98,6 +105,9 @@ absl::Status TrackerOptions::Validate() const {
   }
   if (!(min_footprint_coverage >= 0.0 && min_footprint_coverage <= 1.0)) {
     return absl::InvalidArgumentError("tracker min_footprint_coverage must be in [0, 1]");
+  }
+  if (!(max_centroid_distance_m >= 0.0)) {
+    return absl::InvalidArgumentError("tracker max_centroid_distance_m must be >= 0");
   }
   if (reference_observations < 1) {
     return absl::InvalidArgumentError("tracker reference_observations must be >= 1");
@@ -149,9 +159,15 @@ absl::Status FrameTracker::Step(const geometry::CameraModel& camera, const fusio
     for (int i = 0; i < n; ++i) {
       const Reference reference = ReferenceOf(active_[i].track, camera, views_, view, options_);
       if (reference.area_px == 0) continue;
+      const fusion::Observation* latest = LatestWithPoints(active_[i].track);
       for (int j = 0; j < m; ++j) {
         const fusion::Observation& o = observations[j];
         if ((reference.box & o.box).empty()) continue;
+        if (options_.max_centroid_distance_m > 0.0 && latest != nullptr && o.HasPoints() &&
+            (o.centroid_map - latest->centroid_map).norm() > options_.max_centroid_distance_m) {
+          ++stats_.pairs_beyond_centroid_distance;
+          continue;
+        }
         iou(i, j) =
             MaskIoU(reference.box, reference.mask, reference.area_px, o.box, o.mask, o.area_px);
         if (iou(i, j) > 0.0 && iou(i, j) < options_.min_iou) ++stats_.pairs_below_min_iou;

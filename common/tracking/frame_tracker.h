@@ -32,6 +32,12 @@ struct TrackerOptions {
   // or two LiDAR points on a small fruit project to a dot) is replaced by that mask, moved by the
   // image motion of its points' centroid. 0: footprints only (METHOD B4).
   double min_footprint_coverage = 0.0;
+  // (ours) A track and a new mask, both with LiDAR points, match only when the new mask's point
+  // centroid lies within this distance of the track's latest centroid (map frame): a fruit does
+  // not move, and its neighbour in a cluster lies about a diameter away. 0: off. At 0.04 on the
+  // tuning seeds: fewer duplicates (s11f 60 / 59 -> 54 / 47) but more fruit dropped piece by piece;
+  // the sum of absolute session errors went from 24.0 to 25.5 points, so it stays off.
+  double max_centroid_distance_m = 0.0;
   FootprintOptions footprint;
 
   absl::Status Validate() const;

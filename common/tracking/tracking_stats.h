@@ -27,6 +27,8 @@ struct TrackerStats {
   int64_t matches = 0;
   // Candidate pairs with IoU in (0, u): overlapping but rejected (the augmented columns won).
   int64_t pairs_below_min_iou = 0;
+  // Overlapping pairs left out by TrackerOptions::max_centroid_distance_m.
+  int64_t pairs_beyond_centroid_distance = 0;
   std::vector<FrameTrackingStats> per_frame;
 };
 

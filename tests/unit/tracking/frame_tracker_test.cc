@@ -227,6 +227,35 @@ size_t TracksForShift(int shift) {
   return tracker.Finish().size();
 }
 
+TEST(FrameTrackerTest, ACentroidGateKeepsATrackOffTheFruitBehindIt) {
+  // Fruit A hides fruit B, 7 cm behind it on the same line of sight. In frame 1 the detector
+  // misses A and sees B, whose disc covers A's footprint almost exactly.
+  const geometry::CameraModel camera = TestCamera();
+  const Sphere a{{0.0, 0.0, 1.20}, 0.035}, b{{0.0, 0.0, 1.27}, 0.035};
+  const fusion::CameraView v0 = testing::ViewAt(0, 0.0, 0.02), v1 = testing::ViewAt(1, 0.0, 0.02);
+  auto run = [&](const TrackerOptions& options, TrackerStats* stats) {
+    FrameTracker tracker(options);
+    EXPECT_TRUE(tracker.Step(camera, v0, {testing::Observe(camera, v0, a)}).ok());
+    EXPECT_TRUE(tracker.Step(camera, v1, {testing::Observe(camera, v1, b)}).ok());
+    *stats = tracker.stats();
+    return tracker.Finish();
+  };
+  TrackerStats stats;
+  EXPECT_EQ(run({}, &stats).size(), 1u);  // A's track took B's mask
+  EXPECT_EQ(stats.pairs_beyond_centroid_distance, 0);
+  TrackerOptions gated;
+  gated.max_centroid_distance_m = 0.04;
+  EXPECT_EQ(run(gated, &stats).size(), 2u);
+  EXPECT_EQ(stats.pairs_beyond_centroid_distance, 1);
+  // The same fruit seen again passes the gate.
+  FrameTracker tracker(gated);
+  ASSERT_TRUE(tracker.Step(camera, v0, {testing::Observe(camera, v0, a)}).ok());
+  ASSERT_TRUE(tracker.Step(camera, v1, {testing::Observe(camera, v1, a)}).ok());
+  EXPECT_EQ(tracker.Finish().size(), 1u);
+  gated.max_centroid_distance_m = -0.1;
+  EXPECT_FALSE(gated.Validate().ok());
+}
+
 TEST(FrameTrackerTest, AugmentedColumnsLeaveAPairJustBelowTheMinimumIoUUnmatched) {
   EXPECT_EQ(TracksForShift(66), 1u);  // IoU 34/166 = 0.205 > 0.2
   EXPECT_EQ(TracksForShift(67), 2u);  // IoU 33/167 = 0.198 < 0.2
