@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Which true fruit each counted fruit's masks belong to, from the simulator's detection table.
 
-Usage: track_purity.py SIM_DIR ORCHARD_DB [--list] [--dropped]
+Usage: track_purity.py SIM_DIR ORCHARD_DB [--list] [--dropped] [--duplicates]
 
 SIM_DIR holds orchard-sim's ground_truth.json and session_<k>_<date>_detections.csv (one row per
 mask of /fruit_masks with the fruit ids it covers); ORCHARD_DB is the SQLite file of an orchardd
@@ -17,6 +17,10 @@ With --dropped, for the dropped fruit that were detected: how many of their sing
 cover 30 % of the true disc (area_px / full_px), how many the true visible pixels do
 (visible_px / full_px), and their true diameter against the session's diameter floor of the
 visibility rule (0.8 x the median stored diameter).
+With --duplicates, for each pair of counted fruit that show one true fruit most: whether they
+share frames and whether both are pure, and how many duplicated fruit have a mask that the
+detector merged with a neighbour's (a mask of several fruit), so that the tracker's mixing can
+be told from the detector's.
 """
 import collections
 import csv
@@ -51,7 +55,8 @@ def match(by_stamp, stamp, u, v):
     return None if best is None else best[1]
 
 
-def session_report(truth_session, detections_path, db, listing, dropped_detail):
+def session_report(truth_session, detections_path, db, listing, dropped_detail,
+                   duplicates_detail):
     by_stamp, single = load_detections(detections_path)
     row = db.execute("select id from sessions where date=? order by id desc",
                      (truth_session['date'],)).fetchone()
@@ -66,10 +71,14 @@ def session_report(truth_session, detections_path, db, listing, dropped_detail):
                 detected[fid] += 1
     owners = collections.defaultdict(collections.Counter)  # true fruit -> counted fruit -> masks
     stats = collections.Counter()
+    counted = {}  # counted fruit -> (frames, pure, has a mask of several fruit)
     for (fid,) in db.execute("select id from fruits where session_id=?", (sid,)).fetchall():
         shows = collections.Counter()
-        for stamp, u, v in db.execute("select stamp, u, v from observations where fruit_id=?",
-                                      (fid,)):
+        frames = set()
+        merged_mask = False
+        for stamp, u, v, frame in db.execute(
+                "select stamp, u, v, frame from observations where fruit_id=?", (fid,)):
+            frames.add(frame)
             fruits = match(by_stamp, stamp, u, v)
             stats['observations'] += 1
             if fruits is None:
@@ -77,8 +86,10 @@ def session_report(truth_session, detections_path, db, listing, dropped_detail):
                 continue
             if not fruits:
                 shows['false positive'] += 1
+            merged_mask |= len(fruits) > 1
             for t in fruits:
                 shows[t] += 1
+        counted[fid] = (frames, len(shows) == 1, merged_mask)
         stats['counted'] += 1
         real = {t: n for t, n in shows.items() if t != 'false positive'}
         if not real:
@@ -106,7 +117,28 @@ def session_report(truth_session, detections_path, db, listing, dropped_detail):
             dropped.append(t)
     if dropped_detail:
         report_dropped(truth_session, dropped, single, db, sid)
+    if duplicates_detail:
+        report_duplicates(owners, counted)
     return stats, fate, len(observable)
+
+
+def report_duplicates(owners, counted):
+    pairs = collections.Counter()
+    fruit = collections.Counter()
+    for t, own in owners.items():
+        ids = [k for k in own if not isinstance(k, tuple)]
+        if len(ids) < 2:
+            continue
+        fruit['with a mask of several fruit' if any(counted[i][2] for i in ids) else
+              'without a mask of several fruit'] += 1
+        for i in range(len(ids)):
+            for j in range(i + 1, len(ids)):
+                a, b = counted[ids[i]], counted[ids[j]]
+                pairs[('sharing frames' if a[0] & b[0] else 'disjoint frames',
+                       'both pure' if a[1] and b[1] else 'mixed')] += 1
+    print(f"   duplicated fruit: {', '.join(f'{v} {k}' for k, v in sorted(fruit.items()))}")
+    for key, n in sorted(pairs.items()):
+        print(f"     {n:4d} pairs  {'; '.join(key)}")
 
 
 def report_dropped(truth_session, dropped, single, db, sid):
@@ -134,6 +166,7 @@ def main():
     sim, db_path = sys.argv[1], sys.argv[2]
     listing = '--list' in sys.argv[3:]
     dropped_detail = '--dropped' in sys.argv[3:]
+    duplicates_detail = '--duplicates' in sys.argv[3:]
     truth = json.load(open(os.path.join(sim, 'ground_truth.json')))
     db = sqlite3.connect(db_path)
     for k, session in enumerate(truth['sessions']):
@@ -141,7 +174,8 @@ def main():
         if not paths:
             print(f"S{k + 1} {session['date']}: no detection table (simulated before it existed)")
             continue
-        report = session_report(session, paths[0], db, listing, dropped_detail)
+        report = session_report(session, paths[0], db, listing, dropped_detail,
+                                duplicates_detail)
         if report is None:
             print(f"S{k + 1} {session['date']}: not in the database")
             continue
