@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -30,6 +32,47 @@ std::vector<MergeCandidate> CandidatePairs(absl::Span<const std::optional<Eigen:
   }
   return NearPairs(at, std::move(members), reach,
                    [&](int a, int b, double) { return is_short[a] || is_short[b]; });
+}
+
+// The distance between an observation of `a` and the observation of `b` nearest to it in
+// frames (both with points), the least over a's observations; infinity when there is none.
+double NearestInTimeDistance(const Track& a, const Track& b) {
+  std::vector<const fusion::Observation*> with_points;
+  for (const fusion::Observation& o : b.observations) {
+    if (o.HasPoints()) with_points.push_back(&o);
+  }
+  double best = std::numeric_limits<double>::infinity();
+  if (with_points.empty()) return best;
+  for (const fusion::Observation& x : a.observations) {
+    if (!x.HasPoints()) continue;
+    const auto it = std::lower_bound(
+        with_points.begin(), with_points.end(), x.frame,
+        [](const fusion::Observation* o, int64_t frame) { return o->frame < frame; });
+    const fusion::Observation* y = it == with_points.end() ? with_points.back() : *it;
+    if (it != with_points.begin() && it != with_points.end() &&
+        x.frame - (*(it - 1))->frame < (*it)->frame - x.frame) {
+      y = *(it - 1);
+    }
+    best = std::min(best, (x.centroid_map - y->centroid_map).norm());
+  }
+  return best;
+}
+
+// The candidates re-ranked by NearestInTimeDistance (the smaller of the two directions), those
+// beyond `reach` dropped; closest first, ties by index.
+std::vector<MergeCandidate> RankedNearestInTime(absl::Span<const Track> tracks,
+                                                std::vector<MergeCandidate> candidates,
+                                                double reach) {
+  std::vector<MergeCandidate> kept;
+  for (MergeCandidate c : candidates) {
+    c.distance = std::min(NearestInTimeDistance(tracks[c.a], tracks[c.b]),
+                          NearestInTimeDistance(tracks[c.b], tracks[c.a]));
+    if (c.distance <= reach) kept.push_back(c);
+  }
+  std::sort(kept.begin(), kept.end(), [](const MergeCandidate& x, const MergeCandidate& y) {
+    return std::tie(x.distance, x.a, x.b) < std::tie(y.distance, y.a, y.b);
+  });
+  return kept;
 }
 
 // Diameter of the disc of the mask's area, pixels.
@@ -123,7 +166,12 @@ absl::StatusOr<FragmentMergeResult> GroupFragments(
 
   FragmentMergeResult result;
   if (options.max_distance_m > 0.0) {
-    for (const MergeCandidate& c : CandidatePairs(centers, is_short, options.max_distance_m)) {
+    std::vector<MergeCandidate> candidates =
+        CandidatePairs(centers, is_short, options.max_distance_m);
+    if (options.nearest_in_time) {
+      candidates = RankedNearestInTime(tracks, std::move(candidates), options.max_distance_m);
+    }
+    for (const MergeCandidate& c : candidates) {
       const int ra = MergeRoot(parent, c.a), rb = MergeRoot(parent, c.b);
       if (ra == rb) continue;
       if (long_members[ra] + long_members[rb] > 1 || !DisjointFrames(frames[ra], frames[rb])) {

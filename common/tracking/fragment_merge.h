@@ -35,6 +35,13 @@ struct FragmentMergeOptions {
   // A fruit in view for the same time leaves twice the frames at 10 Hz, and the short tracks the
   // merge would join there are mostly fruit seen too little to count.
   double fast_camera_max_session_mask_px = 0.0;
+  // (ours) Pairs within reach of each other's mean centroid are ranked, and kept within reach,
+  // by the distance between an observation's centroid and the other track's observation nearest
+  // to it in time (the nearest such pair): from about the same viewpoint both see the same side
+  // of a fruit, while mean centroids mix the two sides of a row. False: mean centroids. Left
+  // off: the tuning seeds' sum of absolute session errors went from 24.0 to 22.6 points (events
+  // 695 -> 685), the held-out seeds' from 25.4 to 25.6 (events 439 -> 440).
+  bool nearest_in_time = false;
 
   absl::Status Validate() const;
 };

@@ -52,6 +52,55 @@ TEST(FragmentMergeTest, ShortTracksJoinTheirNearestNeighbour) {
   EXPECT_EQ(result->merges, 0);
 }
 
+// Observations [first, last] of `track` see the fruit's surface at `centroid`.
+void SeeAt(Track& track, int64_t first, int64_t last, const Eigen::Vector3d& centroid) {
+  for (fusion::Observation& o : track.observations) {
+    if (o.frame < first || o.frame > last) continue;
+    o.centroid_map = centroid;
+    o.points_map = {centroid.cast<float>()};
+  }
+}
+
+TEST(FragmentMergeTest, NearestInTimeJoinsTheFruitSeenFromTheSameSide) {
+  Scene scene;
+  // 0: fruit A's counted track, its front (y = 0) in frames 10-19, its back (y = 6 cm) from the
+  // other side in 150-159: its mean centroid lies 3 cm behind the front.
+  Track a = TrackOver(1, 10, 19);
+  for (const fusion::Observation& o : TrackOver(1, 150, 159).observations) {
+    a.observations.push_back(o);
+  }
+  SeeAt(a, 10, 19, Eigen::Vector3d(0.0, 0.0, 0.0));
+  SeeAt(a, 150, 159, Eigen::Vector3d(0.0, 0.06, 0.0));
+  scene.Add(a, Eigen::Vector3d(0.0, 0.03, 0.0), false);
+  // 1: its neighbour B, seen in 30-40 only, 2.5 cm beside A's front.
+  Track b = TrackOver(2, 30, 40);
+  SeeAt(b, 30, 40, Eigen::Vector3d(0.025, 0.0, 0.0));
+  scene.Add(b, Eigen::Vector3d(0.025, 0.0, 0.0), false);
+  // 2: a fragment of A's front in frames 20-21, right after A's track broke.
+  Track f = TrackOver(3, 20, 21);
+  SeeAt(f, 20, 21, Eigen::Vector3d(0.0, 0.0, 0.0));
+  scene.Add(f, Eigen::Vector3d(0.0, 0.0, 0.0), true);
+
+  FragmentMergeOptions options;
+  options.max_distance_m = 0.05;
+  absl::StatusOr<FragmentMergeResult> by_mean =
+      GroupFragments(scene.tracks, scene.centers, scene.is_short, options);
+  ASSERT_TRUE(by_mean.ok());
+  EXPECT_EQ(by_mean->groups, (std::vector<std::vector<int>>{{0}, {1, 2}}));  // B is nearer
+  options.nearest_in_time = true;
+  absl::StatusOr<FragmentMergeResult> in_time =
+      GroupFragments(scene.tracks, scene.centers, scene.is_short, options);
+  ASSERT_TRUE(in_time.ok());
+  EXPECT_EQ(in_time->groups, (std::vector<std::vector<int>>{{0, 2}, {1}}));
+  // Within reach of the means but not of the nearest observations: no merge.
+  options.max_distance_m = 0.031;
+  SeeAt(scene.tracks[2], 20, 21, Eigen::Vector3d(0.0, -0.035, 0.0));
+  scene.centers[2] = Eigen::Vector3d(0.0, 0.0, 0.0);
+  in_time = GroupFragments(scene.tracks, scene.centers, scene.is_short, options);
+  ASSERT_TRUE(in_time.ok());
+  EXPECT_EQ(in_time->merges, 0);
+}
+
 TEST(FragmentMergeTest, TwoCountedTracksNeverJoinThroughAFragment) {
   Scene scene;
   scene.Add(TrackOver(1, 0, 5), Eigen::Vector3d(0.0, 0.0, 0.0), false);
