@@ -148,9 +148,21 @@ class SessionLocalizer::Impl {
 
   int64_t frames_processed() const { return summary_.frames_processed; }
 
-  std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow() const {
+  std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow() {
     if (!options_.extrinsic_check.enabled) return std::nullopt;
-    return extrinsic_check_.Result();
+    const Clock::time_point t0 = Clock::now();
+    fusion::ExtrinsicCheckResult r = extrinsic_check_.Result();
+    extrinsic_s_ += Seconds(t0);
+    return r;
+  }
+
+  std::map<std::string, double> StreamStageSeconds() const {
+    return {{"stream.segment_wait", segment_wait_s_},
+            {"stream.fuse", fuse_s_},
+            {"stream.track", track_s_},
+            {"stream.accumulate", accumulate_s_ - correct_s_},
+            {"stream.pose_correction", correct_s_},
+            {"stream.extrinsic_check", extrinsic_s_}};
   }
   bool ExtrinsicCheckCanJudge() const {
     return options_.extrinsic_check.enabled && extrinsic_check_.CanJudge();
@@ -161,11 +173,9 @@ class SessionLocalizer::Impl {
       return on_stage ? on_stage(name, fraction) : absl::OkStatus();
     };
     ORCHARD_RETURN_IF_ERROR(Advance(true));
-    summary_.stage_seconds["stream.segment_wait"] = segment_wait_s_;
-    summary_.stage_seconds["stream.fuse"] = fuse_s_;
-    summary_.stage_seconds["stream.track"] = track_s_;
-    summary_.stage_seconds["stream.accumulate"] = accumulate_s_ - correct_s_;
-    summary_.stage_seconds["stream.pose_correction"] = correct_s_;
+    for (const auto& [stage, seconds] : StreamStageSeconds()) {
+      summary_.stage_seconds[stage] = seconds;
+    }
     const Clock::time_point check_start = Clock::now();
     ReportExtrinsicCheck();
     summary_.stage_seconds["stream.extrinsic_check"] = extrinsic_s_ + Seconds(check_start);
@@ -482,8 +492,11 @@ absl::Status SessionLocalizer::AddFrame(fusion::CameraFrame f) {
 }
 int64_t SessionLocalizer::frames_processed() const { return impl_->frames_processed(); }
 
-std::optional<fusion::ExtrinsicCheckResult> SessionLocalizer::CheckExtrinsicNow() const {
+std::optional<fusion::ExtrinsicCheckResult> SessionLocalizer::CheckExtrinsicNow() {
   return impl_->CheckExtrinsicNow();
+}
+std::map<std::string, double> SessionLocalizer::StreamStageSeconds() const {
+  return impl_->StreamStageSeconds();
 }
 bool SessionLocalizer::ExtrinsicCheckCanJudge() const { return impl_->ExtrinsicCheckCanJudge(); }
 absl::StatusOr<LocalizeResult> SessionLocalizer::Finish(const StageCallback& on_stage) {

@@ -138,10 +138,15 @@ class SessionLocalizer {
   // Frames processed so far (for progress).
   int64_t frames_processed() const;
 
-  // The extrinsic check on the frames processed so far (nullopt when disabled).
-  std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow() const;
+  // The extrinsic check on the frames processed so far (nullopt when disabled). Its time counts
+  // in the "stream.extrinsic_check" stage.
+  std::optional<fusion::ExtrinsicCheckResult> CheckExtrinsicNow();
   // Whether that check would have enough masks to judge (ExtrinsicCheckResult::checked).
   bool ExtrinsicCheckCanJudge() const;
+
+  // The stream's sub-stages so far ("stream.fuse", ...: LocalizeSummary::stage_seconds), for a
+  // pass that stops before Finish.
+  std::map<std::string, double> StreamStageSeconds() const;
 
   absl::StatusOr<LocalizeResult> Finish(const StageCallback& on_stage = nullptr);
 

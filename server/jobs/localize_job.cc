@@ -1,5 +1,7 @@
 #include "server/jobs/localize_job.h"
 
+#include <map>
+
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -326,6 +328,8 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     std::vector<std::string> sink_warnings;
     std::string rig_source;
     std::optional<geometry::Pose> stated_body_from_camera;
+    // The stream's sub-stages of a pass that stopped at the early check.
+    std::map<std::string, double> early_stream_stages;
   };
   const double start = bags.front().summary.start_time_ns * 1e-9;
   auto run_pass = [&](const localize::LocalizeOptions& pass_options, localize::TreeLayout layout,
@@ -386,6 +390,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     absl::Status consumed = async.Close();
     if (streamed.ok()) streamed = consumed;
     if (streamed.ok()) streamed = sink.Flush();
+    if (pass.early_check) pass.early_stream_stages = localizer->StreamStageSeconds();
     if (pass.early_check || pass.restart) return pass;
     if (!streamed.ok()) {
       std::string msg(streamed.message());
@@ -432,6 +437,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
       pass.early_check ? pass.early_check : pass.located.extrinsic_check;
   bool corrected_here = false;
   std::optional<localize::LocalizeSummary> first_summary;  // a first pass that ran to its end
+  std::map<std::string, double> first_early_stages;        // or one that stopped early
   if (options.extrinsic_check.correct && check && check->inconsistent) {
     CameraMove found;
     found << check->best_turn_deg, check->best_shift_m, check->best_time_offset_s;
@@ -445,6 +451,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
                          : pass.located.summary.extrinsic_check;
     const double lo = std::min(pass.reached, 0.5);
     if (!pass.early_check) first_summary = pass.located.summary;
+    first_early_stages = pass.early_stream_stages;
     ORCHARD_ASSIGN_OR_RETURN(pass, run_pass(corrected, layout, "corrected.", lo, nullptr));
     warnings.push_back(absl::StrFormat(
         "the session was localized again with the camera turned by %s (extrinsic_check.correct; "
@@ -497,6 +504,9 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     }
   };
   if (first_summary) add_substages(*first_summary, "");
+  for (const auto& [stage, seconds] : first_early_stages) {
+    result.stage_seconds.emplace_back(stage, seconds);
+  }
   add_substages(located.summary, corrected_here ? "corrected." : "");
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [stage, seconds] : result.stage_seconds) stages[stage] = seconds;

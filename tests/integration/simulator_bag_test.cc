@@ -278,9 +278,11 @@ TEST_F(SimulatorBagTest, RotatedCalibrationIsFoundAndCorrected) {
               std::string::npos);
     EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream")) << result.dump();
     EXPECT_TRUE(result["stage_seconds"].contains("corrected.stream.fuse")) << result.dump();
-    // The first pass's sub-stages are there when it ran to its end.
-    EXPECT_EQ(result["stage_seconds"].contains("stream.fuse"), early_fraction == "0")
-        << result.dump();
+    // The first pass's sub-stages are there, also when it stopped at the early check, whose
+    // search counts in its extrinsic check stage.
+    EXPECT_TRUE(result["stage_seconds"].contains("stream.fuse")) << result.dump();
+    ASSERT_TRUE(result["stage_seconds"].contains("stream.extrinsic_check")) << result.dump();
+    EXPECT_GT(result["stage_seconds"]["stream.extrinsic_check"].get<double>(), 0.0);
     EXPECT_EQ(result["rig_extrinsic"]["turn_from"], "extrinsic check") << result.dump();
     EXPECT_EQ(result["rig_extrinsic"]["check"], "consistent") << result.dump();
   }
