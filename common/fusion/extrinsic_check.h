@@ -37,7 +37,11 @@ struct ExtrinsicCheckOptions {
   // 0.25 (was 0.35): row 401 at the rig's rates with images 30 ms late checked at 29 % instead of
   // 35 %, found 30.0 ms (32.5 ms and a 0.09 deg turn at 35 %), counted as the exact bag does
   // (+2.1 %, +2.8 % at 0.35) and took 0.51 x real time (0.56 x) in back-to-back runs.
-  double early_fraction = 0.25;
+  // 0.15 (was 0.25), checking at 18 % instead of 29-30 %, back to back at the rig's rates:
+  // tuning row 403 with images 30 ms late 0.56 -> 0.47 x (count +0.8 -> +1.2 %), with a 0.5 deg
+  // rotation 0.51 -> 0.41 x (0.0 -> +0.8 %); held-out row 401 late 0.61 -> 0.51 x in a slow hour
+  // (+2.1 -> +0.3 %).
+  double early_fraction = 0.15;
   // With `correct`, a job whose parameters set no camera turn starts from the turn of the
   // orchard's latest job whose check confirmed it, when that job's stated extrinsic is this
   // session's: the rig is the same from visit to visit.
