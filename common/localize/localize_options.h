@@ -139,10 +139,10 @@ struct LocalizeOptions {
   fusion::FusionOptions fusion;
   // (ours) A check of the stated LiDAR-camera rotation against the session's masks
   // (fusion/extrinsic_check.h). When it warns, the job localizes the session again with the
-  // turn it found (`correct`, and `rig` below), from 25 % of the session on when the check warns
+  // turn it found (`correct`, and `rig` below), from 15 % of the session on when the check warns
   // there already (`early_fraction`): row 505 with a 0.5 deg error +20.5 / +8.6 / -1.2 / +6.1 %
-  // -> +2.3 / +1.5 / -0.6 / +5.5 % (exact extrinsic +2.7 / 0.0 / -2.5 / +4.8 %). No exact
-  // session of 31 warned (BENCHMARK.md).
+  // -> +2.3 / +1.5 / -0.6 / +5.5 % (exact extrinsic +2.7 / 0.0 / -2.5 / +4.8 %; measured at 25 %).
+  // No exact session of 31 warned (BENCHMARK.md).
   fusion::ExtrinsicCheckOptions extrinsic_check;
   tracking::TrackerOptions tracking;
   // The count rule: (ours) more than 2 consecutive frames at the simulator's 5 Hz camera, where
