@@ -159,11 +159,12 @@ absl::Status FrameTracker::Step(const geometry::CameraModel& camera, const fusio
     for (int i = 0; i < n; ++i) {
       const Reference reference = ReferenceOf(active_[i].track, camera, views_, view, options_);
       if (reference.area_px == 0) continue;
-      const fusion::Observation* latest = LatestWithPoints(active_[i].track);
+      const fusion::Observation* latest =
+          options_.max_centroid_distance_m > 0.0 ? LatestWithPoints(active_[i].track) : nullptr;
       for (int j = 0; j < m; ++j) {
         const fusion::Observation& o = observations[j];
         if ((reference.box & o.box).empty()) continue;
-        if (options_.max_centroid_distance_m > 0.0 && latest != nullptr && o.HasPoints() &&
+        if (latest != nullptr && o.HasPoints() &&
             (o.centroid_map - latest->centroid_map).norm() > options_.max_centroid_distance_m) {
           ++stats_.pairs_beyond_centroid_distance;
           continue;
