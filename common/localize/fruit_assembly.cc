@@ -139,7 +139,8 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     }
     ORCHARD_ASSIGN_OR_RETURN(
         const tracking::FragmentMergeResult merge,
-        tracking::GroupFragments(tracks, centers, is_short, options.fragment_merge));
+        tracking::GroupFragments(tracks, centers, is_short, options.fragment_merge, input.camera,
+                                 input.views));
     std::vector<tracking::Track> out;
     for (const std::vector<int>& group : merge.groups) {
       std::vector<tracking::Track> members;
@@ -149,6 +150,7 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     }
     tracks = std::move(out);
     summary.tracks_merged_by_fragment += merge.merges;
+    summary.fragment_merges_refused_lateral += merge.merges_refused_lateral;
     return absl::OkStatus();
   };
   auto count = [&]() -> absl::Status {

@@ -232,9 +232,18 @@ struct LocalizeOptions {
   // 24.4 -> 11.9 points). `--param fragment_merge.max_session_mask_px=12` restores the gate.
   // At camera rates above 5 Hz the 12 px gate stays (fast_camera_max_session_mask_px): tuning
   // row 403 at the rig's 10 Hz and 1224 x 1024 read +7.0 % without it, +0.4 % with it.
+  // A pair joins only when the better-seen track's centroid, projected into the other's frames,
+  // lands within 4 cm (laterally) of its masks (max_lateral_m); with that identity check the
+  // reach went from 10 to 20 cm. The merge had joined fragments to a cluster's neighbour by mean
+  // centroids. Error events (misses + unmatched + counted non-observable): tuning 695 -> 664
+  // (sum of absolute session errors 24.0 -> 24.1 points), held out 439 -> 394 (25.4 -> 25.7),
+  // held-out sessions within 2 % 7 -> 10 of 13; duplicated fruit on `s11f` 07-19 60 -> 49.
+  // `--param fragment_merge.max_lateral_m=0 --param fragment_merge.max_distance_m=0.10` restores
+  // the previous merge.
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;
-    f.max_distance_m = 0.10;
+    f.max_distance_m = 0.20;
+    f.max_lateral_m = 0.04;
     f.max_mask_px = 10.0;
     f.max_session_mask_px = 0.0;
     f.fast_camera_max_session_mask_px = 12.0;

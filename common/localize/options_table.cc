@@ -142,6 +142,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"sphere_merge.diameter_floor", &o.sphere_merge.diameter_floor},
       {"fragment_merge.max_distance_m", &o.fragment_merge.max_distance_m},
       {"fragment_merge.nearest_in_time", &o.fragment_merge.nearest_in_time},
+      {"fragment_merge.max_lateral_m", &o.fragment_merge.max_lateral_m},
       {"fragment_merge.max_mask_px", &o.fragment_merge.max_mask_px},
       {"fragment_merge.max_session_mask_px", &o.fragment_merge.max_session_mask_px},
       {"fragment_merge.fast_camera_max_session_mask_px",

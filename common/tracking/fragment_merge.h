@@ -5,8 +5,9 @@
 // drops one by one, and whose footprints, a few pixels wide and centimetres off each other,
 // re-identification cannot overlap. Here a short track (`is_short`: it fails the count rule on
 // its own) joins the nearest track within `max_distance_m` (mean observation centroids), closest
-// pairs first with a union-find; a merge whose groups share a frame, or that would join two
-// tracks that are not short, is refused. The count rule then sees the merged frames
+// pairs first with a union-find; a merge whose groups share a frame, that would join two
+// tracks that are not short, or (with `max_lateral_m`) whose masks do not lie where the other
+// track's fruit projects, is refused. The count rule then sees the merged frames
 // (CountRuleOptions::min_total_frames).
 
 #include <Eigen/Core>
@@ -17,6 +18,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "geometry/camera_model.h"
 #include "tracking/track.h"
 
 namespace orchard::tracking {
@@ -42,6 +44,13 @@ struct FragmentMergeOptions {
   // off: the tuning seeds' sum of absolute session errors went from 24.0 to 22.6 points (events
   // 695 -> 685), the held-out seeds' from 25.4 to 25.6 (events 439 -> 440).
   bool nearest_in_time = false;
+  // (ours) The identity check: a pair joins only when one track's fruit, seen in the other's
+  // frames, lies where that track's masks are. The mean centroid of the track with more
+  // observations with points is projected into each frame of the other; the pixel offset to the
+  // mask's pixel centroid at the projected depth is a lateral distance in metres, and its median
+  // must be at most this (0: off). The LiDAR centroid of a small mask scatters along the ray; its
+  // pixel centroid does not. Needs the camera and views (GroupFragments).
+  double max_lateral_m = 0.0;
 
   absl::Status Validate() const;
 };
@@ -56,14 +65,20 @@ struct FragmentMergeResult {
   // every input index is in exactly one group.
   std::vector<std::vector<int>> groups;
   int64_t merges = 0;
-  int64_t merges_blocked = 0;  // shared frames, or two tracks that are not short
+  int64_t merges_blocked = 0;          // shared frames, or two tracks that are not short
+  int64_t merges_refused_lateral = 0;  // the identity check (max_lateral_m)
 };
+
+// The median lateral offset, metres, between `seen`'s masks and `fruit` projected into their
+// frames: |pixel centroid - projection| x projected depth / fx over `seen`'s observations with a
+// view and the point in front of the camera; nullopt when there is none.
+std::optional<double> MedianLateralOffsetM(const geometry::CameraModel& camera,
+                                           absl::Span<const fusion::CameraView> views,
+                                           const Track& seen, const Eigen::Vector3d& fruit);
 
 // Mean equivalent diameter sqrt(4 area / pi) of the track's masks, pixels (0 when empty).
 double MeanMaskDiameterPx(const Track& track);
 
-// `centers`: one per track, nullopt for a track without points (never merged). `is_short`: the
-// track fails the count rule (callers apply max_mask_px, see IsFragment).
 // Median equivalent diameter of all masks of the tracks, pixels (0 when none).
 double MedianMaskDiameterPx(absl::Span<const Track> tracks);
 // Median apparent diameter of the fruit in metres: each mask's equivalent diameter at its depth
@@ -76,8 +91,16 @@ bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOpti
 // small masks.
 bool IsFragment(const Track& track, bool counted, const FragmentMergeOptions& options);
 
+// `centers`: one per track, nullopt for a track without points (never merged). `is_short`: the
+// track fails the count rule (callers apply max_mask_px, see IsFragment).
+// Fails with max_lateral_m set: the identity check needs the views (the overload below).
 absl::StatusOr<FragmentMergeResult> GroupFragments(
     absl::Span<const Track> tracks, absl::Span<const std::optional<Eigen::Vector3d>> centers,
     const std::vector<bool>& is_short, const FragmentMergeOptions& options);
+// With the identity check (options.max_lateral_m) in these views; `views` sorted by frame.
+absl::StatusOr<FragmentMergeResult> GroupFragments(
+    absl::Span<const Track> tracks, absl::Span<const std::optional<Eigen::Vector3d>> centers,
+    const std::vector<bool>& is_short, const FragmentMergeOptions& options,
+    const geometry::CameraModel& camera, absl::Span<const fusion::CameraView> views);
 
 }  // namespace orchard::tracking

@@ -142,6 +142,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"walk_speed_mps", s.walk_speed_mps},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},
+          {"fragment_merges_refused_lateral", s.fragment_merges_refused_lateral},
           {"fruits", s.fruits},
           {"fruits_sized", s.fruits_sized},
           {"fruits_with_tree", s.fruits_with_tree},

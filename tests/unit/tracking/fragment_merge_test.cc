@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "tests/unit/tracking/test_tracks.h"
 
@@ -99,6 +101,85 @@ TEST(FragmentMergeTest, NearestInTimeJoinsTheFruitSeenFromTheSameSide) {
   in_time = GroupFragments(scene.tracks, scene.centers, scene.is_short, options);
   ASSERT_TRUE(in_time.ok());
   EXPECT_EQ(in_time->merges, 0);
+}
+
+// A 640 x 480 camera with fx = fy = 500 looking along map +z from (0.01 f, 0, 0) in frame f.
+struct Walk {
+  geometry::CameraModel camera{640, 480, 500.0, 500.0, 320.0, 240.0};
+  std::vector<fusion::CameraView> views;
+  Walk() {
+    for (int64_t f = 0; f < 40; ++f) {
+      fusion::CameraView v;
+      v.frame = f;
+      v.map_from_camera.translation() = Eigen::Vector3d(0.01 * f, 0.0, 0.0);
+      views.push_back(v);
+    }
+  }
+  // The track's masks are centred on `fruit`; its LiDAR centroids at `centroid`.
+  void SeeFruit(Track& track, const Eigen::Vector3d& fruit, const Eigen::Vector3d& centroid) {
+    for (fusion::Observation& o : track.observations) {
+      const Eigen::Vector3d c = views[o.frame].map_from_camera.inverse() * fruit;
+      o.pixel_centroid = *geometry::Project(camera, c);
+      o.centroid_map = centroid;
+      o.points_map = {centroid.cast<float>()};
+    }
+  }
+};
+
+TEST(FragmentMergeTest, LateralOffsetIsThePixelOffsetAtTheProjectedDepth) {
+  Walk walk;
+  Track seen = TrackOver(1, 3, 5);
+  walk.SeeFruit(seen, Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d(0.0, 0.0, 1.5));
+  seen.observations[2].pixel_centroid.x() += 50.0;  // one stray mask: the median ignores it
+  const std::optional<double> offset =
+      MedianLateralOffsetM(walk.camera, walk.views, seen, Eigen::Vector3d(0.02, 0.0, 1.5));
+  ASSERT_TRUE(offset.has_value());
+  EXPECT_NEAR(*offset, 0.02, 1e-9);
+  // A point on the mask's ray, twice as deep: no lateral offset, though 1.5 m off in depth.
+  Track one = TrackOver(2, 3, 3);
+  walk.SeeFruit(one, Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d(0.0, 0.0, 1.5));
+  EXPECT_NEAR(*MedianLateralOffsetM(walk.camera, walk.views, one, Eigen::Vector3d(-0.03, 0.0, 3.0)),
+              0.0, 1e-9);
+  EXPECT_FALSE(MedianLateralOffsetM(walk.camera, walk.views, seen, Eigen::Vector3d(0.0, 0.0, -1.0))
+                   .has_value());  // behind every camera
+  EXPECT_FALSE(MedianLateralOffsetM(walk.camera, walk.views, TrackOver(3, 50, 51),
+                                    Eigen::Vector3d(0.0, 0.0, 1.5))
+                   .has_value());  // frames without views
+}
+
+TEST(FragmentMergeTest, IdentityCheckKeepsAFragmentOffItsNeighbour) {
+  Walk walk;
+  const Eigen::Vector3d a(0.20, 0.0, 1.5), b(0.26, 0.0, 1.5);
+  Scene scene;
+  // 0: fruit A's counted track; 1: its neighbour B, 6 cm beside it.
+  Track ta = TrackOver(1, 0, 9), tb = TrackOver(2, 10, 19);
+  walk.SeeFruit(ta, a, a);
+  walk.SeeFruit(tb, b, b);
+  scene.Add(ta, a, false);
+  scene.Add(tb, b, false);
+  // 2: a fragment of A whose few LiDAR points landed 4 cm toward B: nearer B by its centroid.
+  Track f = TrackOver(3, 25, 26);
+  const Eigen::Vector3d scattered = a + Eigen::Vector3d(0.04, 0.0, 0.0);
+  walk.SeeFruit(f, a, scattered);
+  scene.Add(f, scattered, true);
+
+  FragmentMergeOptions options;
+  options.max_distance_m = 0.10;
+  absl::StatusOr<FragmentMergeResult> plain =
+      GroupFragments(scene.tracks, scene.centers, scene.is_short, options);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->groups, (std::vector<std::vector<int>>{{0}, {1, 2}}));
+  options.max_lateral_m = 0.02;
+  EXPECT_FALSE(GroupFragments(scene.tracks, scene.centers, scene.is_short, options).ok())
+      << "the identity check needs the views";
+  absl::StatusOr<FragmentMergeResult> checked =
+      GroupFragments(scene.tracks, scene.centers, scene.is_short, options, walk.camera, walk.views);
+  ASSERT_TRUE(checked.ok()) << checked.status();
+  EXPECT_EQ(checked->groups, (std::vector<std::vector<int>>{{0, 2}, {1}}));
+  EXPECT_EQ(checked->merges, 1);
+  EXPECT_EQ(checked->merges_refused_lateral, 1);
+  options.max_lateral_m = 1.5;
+  EXPECT_FALSE(options.Validate().ok());
 }
 
 TEST(FragmentMergeTest, TwoCountedTracksNeverJoinThroughAFragment) {
