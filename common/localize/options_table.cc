@@ -167,6 +167,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"reid.min_iou", &o.reid.min_iou},
       {"reid.views_per_side", &o.reid.views_per_side},
       {"reid.prune_by_bounds", &o.reid.prune_by_bounds},
+      {"reid.max_lateral_m", &o.reid.max_lateral_m},
       {"sizing.min_diameter_m", &o.sizing.min_diameter_m},
       {"sizing.max_diameter_m", &o.sizing.max_diameter_m},
       {"sizing.min_points_sphere", &o.sizing.min_points_sphere},

@@ -75,26 +75,6 @@ std::vector<MergeCandidate> RankedNearestInTime(absl::Span<const Track> tracks,
   return kept;
 }
 
-int ObservationsWithPoints(const Track& t) {
-  int n = 0;
-  for (const fusion::Observation& o : t.observations) n += o.HasPoints() ? 1 : 0;
-  return n;
-}
-
-// Whether the pair passes the identity check: the better-seen track's mean centroid, in the
-// other's frames, within `max_lateral_m` of its masks.
-bool SameFruitLaterally(const geometry::CameraModel& camera,
-                        absl::Span<const fusion::CameraView> views, const Track& a,
-                        const std::optional<Eigen::Vector3d>& center_a, const Track& b,
-                        const std::optional<Eigen::Vector3d>& center_b, double max_lateral_m) {
-  const bool a_better = ObservationsWithPoints(a) >= ObservationsWithPoints(b);
-  const std::optional<Eigen::Vector3d>& fruit = a_better ? center_a : center_b;
-  if (!fruit) return false;
-  const std::optional<double> offset =
-      MedianLateralOffsetM(camera, views, a_better ? b : a, *fruit);
-  return offset && *offset <= max_lateral_m;
-}
-
 // Diameter of the disc of the mask's area, pixels.
 double EquivalentDiameterPx(const fusion::Observation& o) {
   return std::sqrt(4.0 * std::max(0, o.area_px) / M_PI);
@@ -168,23 +148,6 @@ bool IsFragment(const Track& track, bool counted, const FragmentMergeOptions& op
   return options.max_mask_px <= 0.0 || MeanMaskDiameterPx(track) <= options.max_mask_px;
 }
 
-std::optional<double> MedianLateralOffsetM(const geometry::CameraModel& camera,
-                                           absl::Span<const fusion::CameraView> views,
-                                           const Track& seen, const Eigen::Vector3d& fruit) {
-  std::vector<double> offsets;
-  if (!(camera.fx > 0.0)) return std::nullopt;
-  for (const fusion::Observation& o : seen.observations) {
-    const fusion::CameraView* view = FindView(views, o.frame);
-    if (view == nullptr) continue;
-    const Eigen::Vector3d in_camera = view->map_from_camera.inverse() * fruit;
-    const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, in_camera, 0.05);
-    if (!pixel) continue;
-    offsets.push_back((*pixel - o.pixel_centroid).norm() * in_camera.z() / camera.fx);
-  }
-  if (offsets.empty()) return std::nullopt;
-  return Median(std::move(offsets));
-}
-
 absl::StatusOr<FragmentMergeResult> GroupFragments(
     absl::Span<const Track> tracks, absl::Span<const std::optional<Eigen::Vector3d>> centers,
     const std::vector<bool>& is_short, const FragmentMergeOptions& options) {
@@ -230,8 +193,9 @@ absl::StatusOr<FragmentMergeResult> GroupFragments(
         continue;
       }
       if (options.max_lateral_m > 0.0 &&
-          !SameFruitLaterally(camera, views, tracks[c.a], centers[c.a], tracks[c.b], centers[c.b],
-                              options.max_lateral_m)) {
+          !WithinLateral(PairLateralOffsetM(camera, views, tracks[c.a], centers[c.a], tracks[c.b],
+                                            centers[c.b]),
+                         options.max_lateral_m)) {
         ++result.merges_refused_lateral;
         continue;
       }

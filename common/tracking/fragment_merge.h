@@ -69,13 +69,6 @@ struct FragmentMergeResult {
   int64_t merges_refused_lateral = 0;  // the identity check (max_lateral_m)
 };
 
-// The median lateral offset, metres, between `seen`'s masks and `fruit` projected into their
-// frames: |pixel centroid - projection| x projected depth / fx over `seen`'s observations with a
-// view and the point in front of the camera; nullopt when there is none.
-std::optional<double> MedianLateralOffsetM(const geometry::CameraModel& camera,
-                                           absl::Span<const fusion::CameraView> views,
-                                           const Track& seen, const Eigen::Vector3d& fruit);
-
 // Mean equivalent diameter sqrt(4 area / pi) of the track's masks, pixels (0 when empty).
 double MeanMaskDiameterPx(const Track& track);
 

@@ -223,6 +223,9 @@ absl::Status ReidOptions::Validate() const {
   if (!(min_iou >= 0.0 && min_iou < 1.0)) {
     return absl::InvalidArgumentError("re-id min_iou must be in [0, 1)");
   }
+  if (!(max_lateral_m >= 0.0 && max_lateral_m <= 1.0)) {
+    return absl::InvalidArgumentError("re-id max_lateral_m must be in [0, 1] m");
+  }
   if (threads < 1) return absl::InvalidArgumentError("re-id threads must be >= 1");
   if (views_per_side < 1) return absl::InvalidArgumentError("re-id views_per_side must be >= 1");
   if (max_points_per_track < 1) {
@@ -365,6 +368,14 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
   for (size_t k = 0; k < tested.size(); ++k) {
     if (!ious[k] || *ious[k] <= options.min_iou) continue;
     ++report.pairs_above_iou;
+    const auto [a, b] = tested[k];
+    if (options.max_lateral_m > 0.0 &&
+        !WithinLateral(PairLateralOffsetM(camera, views, tracks[a], track_positions[a], tracks[b],
+                                          track_positions[b]),
+                       options.max_lateral_m)) {
+      ++report.pairs_refused_lateral;
+      continue;
+    }
     candidates.push_back({tested[k].first, tested[k].second, *ious[k]});
   }
   std::stable_sort(candidates.begin(), candidates.end(),

@@ -40,6 +40,10 @@ struct ReidOptions {
   // change (reidentify_test compares both); only time is saved. The bound allows 5 % for lens
   // distortion: turn it off for a strongly distorted (fisheye) camera.
   bool prune_by_bounds = true;
+  // (ours) The identity check of the fragment merge (PairLateralOffsetM): a pair above min_iou
+  // merges only when the better-seen track's position, projected into the other's frames, lies
+  // within this many metres (laterally) of its masks. 0: off.
+  double max_lateral_m = 0.0;
   FootprintOptions footprint;
 
   absl::Status Validate() const;

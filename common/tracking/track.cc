@@ -95,4 +95,37 @@ bool DisjointFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b
   return true;
 }
 
+std::optional<double> MedianLateralOffsetM(const geometry::CameraModel& camera,
+                                           absl::Span<const fusion::CameraView> views,
+                                           const Track& seen, const Eigen::Vector3d& fruit) {
+  std::vector<double> offsets;
+  if (!(camera.fx > 0.0)) return std::nullopt;
+  for (const fusion::Observation& o : seen.observations) {
+    const fusion::CameraView* view = FindView(views, o.frame);
+    if (view == nullptr) continue;
+    const Eigen::Vector3d in_camera = view->map_from_camera.inverse() * fruit;
+    const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, in_camera, 0.05);
+    if (!pixel) continue;
+    offsets.push_back((*pixel - o.pixel_centroid).norm() * in_camera.z() / camera.fx);
+  }
+  if (offsets.empty()) return std::nullopt;
+  std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+  return offsets[offsets.size() / 2];
+}
+
+std::optional<double> PairLateralOffsetM(const geometry::CameraModel& camera,
+                                         absl::Span<const fusion::CameraView> views, const Track& a,
+                                         const std::optional<Eigen::Vector3d>& center_a,
+                                         const Track& b,
+                                         const std::optional<Eigen::Vector3d>& center_b) {
+  auto with_points = [](const Track& t) {
+    return std::count_if(t.observations.begin(), t.observations.end(),
+                         [](const fusion::Observation& o) { return o.HasPoints(); });
+  };
+  const bool a_better = with_points(a) >= with_points(b);
+  const std::optional<Eigen::Vector3d>& fruit = a_better ? center_a : center_b;
+  if (!fruit) return std::nullopt;
+  return MedianLateralOffsetM(camera, views, a_better ? b : a, *fruit);
+}
+
 }  // namespace orchard::tracking

@@ -9,6 +9,7 @@
 
 #include "absl/types/span.h"
 #include "fusion/observation.h"
+#include "geometry/camera_model.h"
 
 namespace orchard::tracking {
 
@@ -37,6 +38,24 @@ std::optional<Eigen::Vector3d> MeanCentroid(const Track& track);
 int TotalPoints(const Track& track);
 // The view of `frame` in `views` (sorted by frame), or nullptr.
 const fusion::CameraView* FindView(absl::Span<const fusion::CameraView> views, int64_t frame);
+// The median lateral offset, metres, between `seen`'s masks and `fruit` projected into their
+// frames: |pixel centroid - projection| x projected depth / fx over `seen`'s observations with a
+// view and the point in front of the camera; nullopt when there is none.
+std::optional<double> MedianLateralOffsetM(const geometry::CameraModel& camera,
+                                           absl::Span<const fusion::CameraView> views,
+                                           const Track& seen, const Eigen::Vector3d& fruit);
+// The identity check of two tracks of one fruit: MedianLateralOffsetM of the centre of the track
+// with more observations with points, in the other's frames (a tie: a's centre in b's frames);
+// nullopt without that centre or offset.
+std::optional<double> PairLateralOffsetM(const geometry::CameraModel& camera,
+                                         absl::Span<const fusion::CameraView> views, const Track& a,
+                                         const std::optional<Eigen::Vector3d>& center_a,
+                                         const Track& b,
+                                         const std::optional<Eigen::Vector3d>& center_b);
+// Whether an offset was found and is at most `max_m`.
+inline bool WithinLateral(const std::optional<double>& offset_m, double max_m) {
+  return offset_m && *offset_m <= max_m;
+}
 // Whether two sorted frame lists share no frame.
 bool DisjointFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b);
 

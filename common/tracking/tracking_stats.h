@@ -46,6 +46,7 @@ struct ReidReport {
   int64_t pairs_tested = 0;              // disjoint frames: IoU computed or pruned
   int64_t pairs_pruned = 0;              // of those, apart in every view (IoU 0, not projected)
   int64_t pairs_above_iou = 0;           // condition (1) held
+  int64_t pairs_refused_lateral = 0;     // of those, refused by the identity check
   int64_t merges_blocked_by_frames = 0;  // (1) held but earlier merges made the frames overlap
   int64_t merges = 0;
   int64_t tracks_out = 0;

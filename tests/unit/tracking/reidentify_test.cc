@@ -112,6 +112,36 @@ TEST(ReidentifyTest, MergesTheRetrackedFruitOnly) {
   EXPECT_LT(*iou, 0.05);
 }
 
+TEST(ReidentifyTest, IdentityCheckRefusesFootprintsWhoseMasksLieElsewhere) {
+  Session session = TrackSession(Scene(), 30, SceneDetected);
+  ReidOptions checked;
+  checked.max_lateral_m = 0.02;
+  absl::StatusOr<ReidResult> result =
+      Reidentify(TestCamera(), session.views, session.tracks, checked);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->report.merges, 1) << "the re-tracked fruit's masks lie on its position";
+  EXPECT_EQ(result->report.pairs_refused_lateral, 0);
+
+  // The second half of fruit 0 keeps its points, but its masks now sit 5 cm (at 1.2 m) to the
+  // side: another fruit's masks that took this fruit's points.
+  const double shift_px = 0.05 * TestCamera().fx / 1.2;
+  Track* later = nullptr;
+  for (Track& t : session.tracks) {
+    if (*FruitsOf(t, session.walk).begin() == 0 && t.first_frame() > 11) later = &t;
+  }
+  ASSERT_NE(later, nullptr);
+  for (fusion::Observation& o : later->observations) o.pixel_centroid.x() += shift_px;
+  result = Reidentify(TestCamera(), session.views, session.tracks, checked);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->report.merges, 0);
+  EXPECT_EQ(result->report.pairs_refused_lateral, 1);
+  result = Reidentify(TestCamera(), session.views, session.tracks);  // off by default
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->report.merges, 1);
+  checked.max_lateral_m = -0.01;
+  EXPECT_FALSE(Reidentify(TestCamera(), session.views, session.tracks, checked).ok());
+}
+
 TEST(ReidentifyTest, DisabledOrFarPositionsLeaveTracksAlone) {
   const Session session = TrackSession(Scene(), 30, SceneDetected);
   ReidOptions disabled;
