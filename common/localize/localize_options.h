@@ -238,13 +238,16 @@ struct LocalizeOptions {
   // centroids. Error events (misses + unmatched + counted non-observable): tuning 695 -> 664
   // (sum of absolute session errors 24.0 -> 24.1 points), held out 439 -> 394 (25.4 -> 25.7),
   // held-out sessions within 2 % 7 -> 10 of 13; duplicated fruit on `s11f` 07-19 60 -> 49.
-  // `--param fragment_merge.max_lateral_m=0 --param fragment_merge.max_distance_m=0.10` restores
-  // the previous merge.
+  // With the check, short tracks of any mask size join (max_mask_px 10 -> 0): larger fruit's
+  // short tracks now find their own track, not a neighbour's. Tuning sum 24.1 -> 19.5 points
+  // (events 664 -> 654; at 14 px: 20.6, 657), held out 25.7 -> 23.4 (events 394 -> 395).
+  // `--param fragment_merge.max_lateral_m=0 --param fragment_merge.max_distance_m=0.10
+  // --param fragment_merge.max_mask_px=10` restores the previous merge.
   tracking::FragmentMergeOptions fragment_merge = [] {
     tracking::FragmentMergeOptions f;
     f.max_distance_m = 0.20;
     f.max_lateral_m = 0.04;
-    f.max_mask_px = 10.0;
+    f.max_mask_px = 0.0;
     f.max_session_mask_px = 0.0;
     f.fast_camera_max_session_mask_px = 12.0;
     return f;

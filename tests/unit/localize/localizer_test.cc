@@ -335,7 +335,8 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["fragment_merge.nearest_in_time"], false);  // ours, measured and left off
   EXPECT_EQ(back["fragment_merge.max_lateral_m"], 0.04);     // ours, the identity check
   EXPECT_EQ(back["fragment_merge.max_distance_m"], 0.20);
-  EXPECT_EQ(back["reid.max_lateral_m"], 0.0);  // ours, measured and left off
+  EXPECT_EQ(back["fragment_merge.max_mask_px"], 0.0);  // any size, with the identity check
+  EXPECT_EQ(back["reid.max_lateral_m"], 0.0);          // ours, measured and left off
   LocalizeOptions invalid;
   invalid.small_fruit.min_total_frames = -1;
   EXPECT_FALSE(invalid.Validate().ok());
