@@ -144,7 +144,19 @@ struct LocalizeOptions {
   // -> +2.3 / +1.5 / -0.6 / +5.5 % (exact extrinsic +2.7 / 0.0 / -2.5 / +4.8 %; measured at 25 %).
   // No exact session of 31 warned (BENCHMARK.md).
   fusion::ExtrinsicCheckOptions extrinsic_check;
-  tracking::TrackerOptions tracking;
+  // (ours) The fragment merge's identity check (below) in the frame tracker too: a track and a
+  // new mask match only when the track's mean centroid, projected into the new frame, lies within
+  // 4 cm (laterally) of the mask's pixel centroid (max_lateral_m). In a cluster the tracker had
+  // handed a fruit's track to a neighbour's mask when the detector missed the fruit, and the
+  // fruit went on as a second track. Error events (misses + unmatched + counted non-observable):
+  // tuning 654 -> 632 (sum of absolute session errors 19.5 -> 18.7 points), held out 395 -> 385
+  // (23.4 -> 23.0; row 202, season 303, row 505); 3 / 6 cm on `s11f`: 336 / 340 events against
+  // 334 at 4 cm. `--param tracking.max_lateral_m=0` restores the previous tracker.
+  tracking::TrackerOptions tracking = [] {
+    tracking::TrackerOptions t;
+    t.max_lateral_m = 0.04;
+    return t;
+  }();
   // The count rule: (ours) more than 2 consecutive frames at the simulator's 5 Hz camera, where
   // METHOD.md says more than 3: with the visibility rule (pipeline) removing the fruits seen only
   // in slivers, the count rule need only remove one- and two-frame tracks (false detections),

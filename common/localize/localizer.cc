@@ -201,6 +201,7 @@ class SessionLocalizer::Impl {
     }
     std::vector<tracking::Track> tracks = tracker_.Finish();
     summary_.tracks = static_cast<int64_t>(tracks.size());
+    summary_.tracker_pairs_refused_lateral = tracker_.stats().pairs_beyond_lateral;
     AssemblyInput input{rig_->camera,  tracker_.views(), std::move(tracks),
                         map_.Points(), layout_,          first_pose_xy_};
     AttachGeoreference(input);

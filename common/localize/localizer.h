@@ -64,6 +64,7 @@ struct LocalizeSummary {
   int64_t detections = 0;
   int64_t detections_with_points = 0;
   int64_t tracks = 0;
+  int64_t tracker_pairs_refused_lateral = 0;  // tracking.max_lateral_m
   int64_t tracks_merged_by_reid = 0;
   int64_t tracks_merged_by_sphere = 0;
   int64_t tracks_merged_by_fragment = 0;

@@ -136,6 +136,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"tracking.reference_observations", &o.tracking.reference_observations},
       {"tracking.min_footprint_coverage", &o.tracking.min_footprint_coverage},
       {"tracking.max_centroid_distance_m", &o.tracking.max_centroid_distance_m},
+      {"tracking.max_lateral_m", &o.tracking.max_lateral_m},
       {"sphere_merge.max_distance_fraction", &o.sphere_merge.max_distance_fraction},
       {"sphere_merge.max_shared_distance_fraction", &o.sphere_merge.max_shared_distance_fraction},
       {"sphere_merge.max_shared_span_fraction", &o.sphere_merge.max_shared_span_fraction},

@@ -82,6 +82,17 @@ const fusion::Observation* LatestWithPoints(const Track& track) {
   return nullptr;
 }
 
+// The lateral distance (m) between `fruit` projected into `view` and the mask's pixel centroid,
+// at the projected depth; nullopt when it does not project.
+std::optional<double> LateralOffsetM(const geometry::CameraModel& camera,
+                                     const fusion::CameraView& view, const Eigen::Vector3d& fruit,
+                                     const fusion::Observation& o) {
+  const Eigen::Vector3d in_camera = view.map_from_camera.inverse() * fruit;
+  const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, in_camera, 0.05);
+  if (!pixel) return std::nullopt;
+  return (*pixel - o.pixel_centroid).norm() * in_camera.z() / camera.fx;
+}
+
 absl::Status CheckObservation(const fusion::Observation& o, int64_t frame) {
   if (o.frame != frame) {
     return absl::InvalidArgumentError(
@@ -108,6 +119,9 @@ absl::Status TrackerOptions::Validate() const {
   }
   if (!(max_centroid_distance_m >= 0.0)) {
     return absl::InvalidArgumentError("tracker max_centroid_distance_m must be >= 0");
+  }
+  if (!(max_lateral_m >= 0.0)) {
+    return absl::InvalidArgumentError("tracker max_lateral_m must be >= 0");
   }
   if (reference_observations < 1) {
     return absl::InvalidArgumentError("tracker reference_observations must be >= 1");
@@ -161,6 +175,8 @@ absl::Status FrameTracker::Step(const geometry::CameraModel& camera, const fusio
       if (reference.area_px == 0) continue;
       const fusion::Observation* latest =
           options_.max_centroid_distance_m > 0.0 ? LatestWithPoints(active_[i].track) : nullptr;
+      const std::optional<Eigen::Vector3d> center =
+          options_.max_lateral_m > 0.0 ? MeanCentroid(active_[i].track) : std::nullopt;
       for (int j = 0; j < m; ++j) {
         const fusion::Observation& o = observations[j];
         if ((reference.box & o.box).empty()) continue;
@@ -168,6 +184,13 @@ absl::Status FrameTracker::Step(const geometry::CameraModel& camera, const fusio
             (o.centroid_map - latest->centroid_map).norm() > options_.max_centroid_distance_m) {
           ++stats_.pairs_beyond_centroid_distance;
           continue;
+        }
+        if (center) {
+          const std::optional<double> lateral = LateralOffsetM(camera, view, *center, o);
+          if (lateral && *lateral > options_.max_lateral_m) {
+            ++stats_.pairs_beyond_lateral;
+            continue;
+          }
         }
         iou(i, j) =
             MaskIoU(reference.box, reference.mask, reference.area_px, o.box, o.mask, o.area_px);

@@ -38,6 +38,11 @@ struct TrackerOptions {
   // tuning seeds: fewer duplicates (s11f 60 / 59 -> 54 / 47) but more fruit dropped piece by piece;
   // the sum of absolute session errors went from 24.0 to 25.5 points, so it stays off.
   double max_centroid_distance_m = 0.0;
+  // (ours) The fragment merge's identity check, frame to frame: a track with LiDAR points and a
+  // new mask match only when the track's mean point centroid (map frame), projected into the new
+  // frame, lies within this distance (laterally, at its projected depth) of the mask's pixel
+  // centroid. Along the ray a small mask's centroid scatters; across it, it does not. 0: off.
+  double max_lateral_m = 0.0;
   FootprintOptions footprint;
 
   absl::Status Validate() const;

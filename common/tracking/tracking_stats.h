@@ -29,6 +29,8 @@ struct TrackerStats {
   int64_t pairs_below_min_iou = 0;
   // Overlapping pairs left out by TrackerOptions::max_centroid_distance_m.
   int64_t pairs_beyond_centroid_distance = 0;
+  // Overlapping pairs left out by TrackerOptions::max_lateral_m.
+  int64_t pairs_beyond_lateral = 0;
   std::vector<FrameTrackingStats> per_frame;
 };
 

@@ -332,6 +332,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["small_fruit.min_visible_frames"], 3);
   EXPECT_EQ(back["pipeline.visible_disc_in_image"], false);  // ours, measured and left off
   EXPECT_EQ(back["tracking.max_centroid_distance_m"], 0.0);  // ours, measured and left off
+  EXPECT_EQ(back["tracking.max_lateral_m"], 0.04);           // ours, the identity check
   EXPECT_EQ(back["fragment_merge.nearest_in_time"], false);  // ours, measured and left off
   EXPECT_EQ(back["fragment_merge.max_lateral_m"], 0.04);     // ours, the identity check
   EXPECT_EQ(back["fragment_merge.max_distance_m"], 0.20);

@@ -256,6 +256,36 @@ TEST(FrameTrackerTest, ACentroidGateKeepsATrackOffTheFruitBehindIt) {
   EXPECT_FALSE(gated.Validate().ok());
 }
 
+TEST(FrameTrackerTest, ALateralGateKeepsATrackOffTheNeighbourBesideIt) {
+  // Fruit B hangs one radius beside fruit A, at the same depth. In frame 1 the detector misses A
+  // and sees B, whose disc overlaps A's footprint above the minimum IoU; B's mask centre lies
+  // 4.5 cm across the line of sight from A.
+  const geometry::CameraModel camera = TestCamera();
+  const Sphere a{{0.0, 0.0, 1.20}, 0.045}, b{{0.045, 0.0, 1.20}, 0.045};
+  const fusion::CameraView v0 = testing::ViewAt(0, 0.0, 0.02), v1 = testing::ViewAt(1, 0.0, 0.02);
+  auto run = [&](const TrackerOptions& options, const Sphere& second, TrackerStats* stats) {
+    FrameTracker tracker(options);
+    EXPECT_TRUE(tracker.Step(camera, v0, {testing::Observe(camera, v0, a)}).ok());
+    EXPECT_TRUE(tracker.Step(camera, v1, {testing::Observe(camera, v1, second)}).ok());
+    *stats = tracker.stats();
+    return tracker.Finish();
+  };
+  TrackerStats stats;
+  EXPECT_EQ(run({}, b, &stats).size(), 1u);  // A's track took B's mask
+  EXPECT_EQ(stats.pairs_beyond_lateral, 0);
+  TrackerOptions gated;
+  gated.max_lateral_m = 0.04;
+  EXPECT_EQ(run(gated, b, &stats).size(), 2u);
+  EXPECT_EQ(stats.pairs_beyond_lateral, 1);
+  gated.max_lateral_m = 0.05;
+  EXPECT_EQ(run(gated, b, &stats).size(), 1u);
+  gated.max_lateral_m = 0.04;
+  EXPECT_EQ(run(gated, a, &stats).size(), 1u);  // the same fruit seen again passes
+  EXPECT_EQ(stats.pairs_beyond_lateral, 0);
+  gated.max_lateral_m = -0.1;
+  EXPECT_FALSE(gated.Validate().ok());
+}
+
 TEST(FrameTrackerTest, AugmentedColumnsLeaveAPairJustBelowTheMinimumIoUUnmatched) {
   EXPECT_EQ(TracksForShift(66), 1u);  // IoU 34/166 = 0.205 > 0.2
   EXPECT_EQ(TracksForShift(67), 2u);  // IoU 33/167 = 0.198 < 0.2
