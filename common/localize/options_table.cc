@@ -169,6 +169,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"reid.views_per_side", &o.reid.views_per_side},
       {"reid.prune_by_bounds", &o.reid.prune_by_bounds},
       {"reid.max_lateral_m", &o.reid.max_lateral_m},
+      {"reid.lateral_max_observations", &o.reid.lateral_max_observations},
       {"sizing.min_diameter_m", &o.sizing.min_diameter_m},
       {"sizing.max_diameter_m", &o.sizing.max_diameter_m},
       {"sizing.min_points_sphere", &o.sizing.min_points_sphere},

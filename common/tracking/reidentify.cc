@@ -226,6 +226,9 @@ absl::Status ReidOptions::Validate() const {
   if (!(max_lateral_m >= 0.0 && max_lateral_m <= 1.0)) {
     return absl::InvalidArgumentError("re-id max_lateral_m must be in [0, 1] m");
   }
+  if (lateral_max_observations < 0) {
+    return absl::InvalidArgumentError("re-id lateral_max_observations must be >= 0");
+  }
   if (threads < 1) return absl::InvalidArgumentError("re-id threads must be >= 1");
   if (views_per_side < 1) return absl::InvalidArgumentError("re-id views_per_side must be >= 1");
   if (max_points_per_track < 1) {
@@ -369,7 +372,10 @@ absl::StatusOr<ReidResult> Reidentify(const geometry::CameraModel& camera,
     if (!ious[k] || *ious[k] <= options.min_iou) continue;
     ++report.pairs_above_iou;
     const auto [a, b] = tested[k];
+    const size_t shorter = std::min(tracks[a].observations.size(), tracks[b].observations.size());
     if (options.max_lateral_m > 0.0 &&
+        (options.lateral_max_observations == 0 ||
+         shorter <= static_cast<size_t>(options.lateral_max_observations)) &&
         !WithinLateral(PairLateralOffsetM(camera, views, tracks[a], track_positions[a], tracks[b],
                                           track_positions[b]),
                        options.max_lateral_m)) {

@@ -44,6 +44,9 @@ struct ReidOptions {
   // merges only when the better-seen track's position, projected into the other's frames, lies
   // within this many metres (laterally) of its masks. 0: off.
   double max_lateral_m = 0.0;
+  // (ours) Only pairs whose shorter track has at most this many observations get that check (a
+  // refused short track is left to the fragment merge, which checks identity too); 0: every pair.
+  int lateral_max_observations = 0;
   FootprintOptions footprint;
 
   absl::Status Validate() const;

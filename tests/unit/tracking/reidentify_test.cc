@@ -138,6 +138,27 @@ TEST(ReidentifyTest, IdentityCheckRefusesFootprintsWhoseMasksLieElsewhere) {
   result = Reidentify(TestCamera(), session.views, session.tracks);  // off by default
   ASSERT_TRUE(result.ok());
   EXPECT_EQ(result->report.merges, 1);
+  // Only pairs whose shorter track has at most lateral_max_observations get the check.
+  size_t shorter = later->observations.size();
+  for (const Track& t : session.tracks) {
+    if (*FruitsOf(t, session.walk).begin() == 0 && &t != later) {
+      shorter = std::min(shorter, t.observations.size());
+    }
+  }
+  ASSERT_GE(shorter, 2u);
+  checked.lateral_max_observations = static_cast<int>(shorter) - 1;
+  result = Reidentify(TestCamera(), session.views, session.tracks, checked);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->report.merges, 1);
+  EXPECT_EQ(result->report.pairs_refused_lateral, 0);
+  checked.lateral_max_observations = static_cast<int>(shorter);
+  result = Reidentify(TestCamera(), session.views, session.tracks, checked);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->report.merges, 0);
+  EXPECT_EQ(result->report.pairs_refused_lateral, 1);
+  checked.lateral_max_observations = -1;
+  EXPECT_FALSE(Reidentify(TestCamera(), session.views, session.tracks, checked).ok());
+  checked.lateral_max_observations = 0;
   checked.max_lateral_m = -0.01;
   EXPECT_FALSE(Reidentify(TestCamera(), session.views, session.tracks, checked).ok());
 }
