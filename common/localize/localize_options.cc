@@ -34,6 +34,9 @@ absl::Status PipelineOptions::Validate() const {
   if (!(map_voxel_m > 0)) return absl::InvalidArgumentError("map_voxel_m must be > 0");
   if (!(map_max_range_m > 0)) return absl::InvalidArgumentError("map_max_range_m must be > 0");
   if (map_every_n_scans < 1) return absl::InvalidArgumentError("map_every_n_scans must be >= 1");
+  if (!(max_turn_rate_dps >= 0.0)) {
+    return absl::InvalidArgumentError("max_turn_rate_dps must be >= 0");
+  }
   if (position != "center" && position != "centroid") {
     return absl::InvalidArgumentError("position must be \"center\" or \"centroid\"");
   }

@@ -93,6 +93,10 @@ struct PipelineOptions {
   // observable fruit are measured so. Left off: the tuning seeds' sum of absolute session
   // errors went from 24.0 to 26.9 points (s11f 07-19 -2.5 -> -1.8 %, row 404 +5.9 -> +7.0 %).
   bool visible_disc_in_image = false;
+  // (ours) Frames in which the camera turns faster than this (deg/s, from the session's poses) are
+  // skipped: at a row's end the walk turns, the pose is least sure and the views are oblique and
+  // far. 0: off.
+  double max_turn_rate_dps = 0.0;
   // Tracks whose observations all lack LiDAR points have no position: dropped (counted in the
   // summary as "no position").
   absl::Status Validate() const;

@@ -354,6 +354,12 @@ class SessionLocalizer::Impl {
       ++summary_.frames_skipped["no pose at image time"];
       return absl::OkStatus();
     }
+    if (options_.pipeline.max_turn_rate_dps > 0.0 &&
+        CameraMotionAt(t).angular_velocity.norm() * 180.0 / M_PI >
+            options_.pipeline.max_turn_rate_dps) {
+      ++summary_.frames_skipped["camera turning faster than pipeline.max_turn_rate_dps"];
+      return absl::OkStatus();
+    }
     t0 = Clock::now();
     fusion::CameraView view;
     view.frame = pf.frame.index;

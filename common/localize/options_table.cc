@@ -195,6 +195,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"pipeline.threads", &o.pipeline.threads},
       {"pipeline.bag_readers", &o.pipeline.bag_readers},
       {"pipeline.max_point_range_m", &o.pipeline.max_point_range_m},
+      {"pipeline.max_turn_rate_dps", &o.pipeline.max_turn_rate_dps},
       {"pipeline.map_voxel_m", &o.pipeline.map_voxel_m},
       {"pipeline.map_max_range_m", &o.pipeline.map_max_range_m},
       {"pipeline.map_every_n_scans", &o.pipeline.map_every_n_scans},

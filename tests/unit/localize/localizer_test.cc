@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "common/base/status_macros.h"
@@ -234,6 +237,48 @@ TEST(SessionLocalizerTest, FramesBeforeCalibrationAreSkippedAndCounted) {
   EXPECT_EQ(result->summary.frames_skipped.at("no camera calibration yet"), 1);
 }
 
+TEST(SessionLocalizerTest, FramesWhileTheCameraTurnsFastAreSkippedWhenAsked) {
+  SyntheticScene scene = MakeScene();
+  // From t = 102.5 s on, the walk turns about the vertical at 30 deg/s.
+  constexpr double kTurnFrom = 102.5, kRateDps = 30.0;
+  for (fusion::PoseSample& p : scene.poses) {
+    const double dt = std::max(0.0, p.stamp_s - kTurnFrom);
+    p.map_from_body.linear() =
+        Eigen::AngleAxisd(kRateDps * M_PI / 180.0 * dt, Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+  }
+  // CameraMotionAt differences the poses 50 ms either side of the image.
+  int64_t turning = 0, near_start = 0;
+  for (const fusion::CameraFrame& f : scene.frames) {
+    if (f.stamp_s >= kTurnFrom + 0.05)
+      ++turning;
+    else if (f.stamp_s > kTurnFrom - 0.05)
+      ++near_start;
+  }
+  ASSERT_GT(turning, 0);
+  auto skipped = [&](double max_rate_dps) -> int64_t {
+    LocalizeOptions options = MaskOptions();
+    options.pipeline.max_turn_rate_dps = max_rate_dps;
+    auto localizer = SessionLocalizer::Create(options);
+    EXPECT_TRUE(localizer.ok());
+    EXPECT_TRUE(testing::Feed(scene, localizer->get()).ok());
+    auto result = (*localizer)->Finish();
+    EXPECT_TRUE(result.ok()) << result.status();
+    if (!result.ok()) return -1;
+    const auto& s = result->summary.frames_skipped;
+    const auto it = s.find("camera turning faster than pipeline.max_turn_rate_dps");
+    return it == s.end() ? 0 : it->second;
+  };
+  EXPECT_EQ(skipped(0.0), 0);  // off by default
+  const int64_t at_20 = skipped(20.0);
+  EXPECT_GE(at_20, turning);
+  EXPECT_LE(at_20, turning + near_start);
+  EXPECT_EQ(skipped(40.0), 0);
+  LocalizeOptions invalid;
+  invalid.pipeline.max_turn_rate_dps = -1.0;
+  EXPECT_FALSE(invalid.Validate().ok());
+}
+
 TEST(SessionLocalizerTest, GpsFixesGeoreferenceTheMap) {
   testing::SceneOptions so;
   so.duration_s = 14.0;  // 7 m of track
@@ -333,6 +378,7 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["pipeline.visible_disc_in_image"], false);  // ours, measured and left off
   EXPECT_EQ(back["tracking.max_centroid_distance_m"], 0.0);  // ours, measured and left off
   EXPECT_EQ(back["tracking.max_lateral_m"], 0.04);           // ours, the identity check
+  EXPECT_EQ(back["pipeline.max_turn_rate_dps"], 0.0);        // ours, measured and left off
   EXPECT_EQ(back["fragment_merge.nearest_in_time"], false);  // ours, measured and left off
   EXPECT_EQ(back["fragment_merge.max_lateral_m"], 0.04);     // ours, the identity check
   EXPECT_EQ(back["fragment_merge.max_distance_m"], 0.20);
