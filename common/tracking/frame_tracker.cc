@@ -82,17 +82,6 @@ const fusion::Observation* LatestWithPoints(const Track& track) {
   return nullptr;
 }
 
-// The lateral distance (m) between `fruit` projected into `view` and the mask's pixel centroid,
-// at the projected depth; nullopt when it does not project.
-std::optional<double> LateralOffsetM(const geometry::CameraModel& camera,
-                                     const fusion::CameraView& view, const Eigen::Vector3d& fruit,
-                                     const fusion::Observation& o) {
-  const Eigen::Vector3d in_camera = view.map_from_camera.inverse() * fruit;
-  const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, in_camera, 0.05);
-  if (!pixel) return std::nullopt;
-  return (*pixel - o.pixel_centroid).norm() * in_camera.z() / camera.fx;
-}
-
 absl::Status CheckObservation(const fusion::Observation& o, int64_t frame) {
   if (o.frame != frame) {
     return absl::InvalidArgumentError(

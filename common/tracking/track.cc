@@ -95,18 +95,26 @@ bool DisjointFrames(const std::vector<int64_t>& a, const std::vector<int64_t>& b
   return true;
 }
 
+std::optional<double> LateralOffsetM(const geometry::CameraModel& camera,
+                                     const fusion::CameraView& view, const Eigen::Vector3d& fruit,
+                                     const fusion::Observation& o) {
+  if (!(camera.fx > 0.0)) return std::nullopt;
+  const Eigen::Vector3d in_camera = view.map_from_camera.inverse() * fruit;
+  const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, in_camera, 0.05);
+  if (!pixel) return std::nullopt;
+  return (*pixel - o.pixel_centroid).norm() * in_camera.z() / camera.fx;
+}
+
 std::optional<double> MedianLateralOffsetM(const geometry::CameraModel& camera,
                                            absl::Span<const fusion::CameraView> views,
                                            const Track& seen, const Eigen::Vector3d& fruit) {
   std::vector<double> offsets;
-  if (!(camera.fx > 0.0)) return std::nullopt;
   for (const fusion::Observation& o : seen.observations) {
     const fusion::CameraView* view = FindView(views, o.frame);
     if (view == nullptr) continue;
-    const Eigen::Vector3d in_camera = view->map_from_camera.inverse() * fruit;
-    const std::optional<Eigen::Vector2d> pixel = geometry::Project(camera, in_camera, 0.05);
-    if (!pixel) continue;
-    offsets.push_back((*pixel - o.pixel_centroid).norm() * in_camera.z() / camera.fx);
+    if (const std::optional<double> offset = LateralOffsetM(camera, *view, fruit, o)) {
+      offsets.push_back(*offset);
+    }
   }
   if (offsets.empty()) return std::nullopt;
   std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());

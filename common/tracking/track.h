@@ -38,6 +38,12 @@ std::optional<Eigen::Vector3d> MeanCentroid(const Track& track);
 int TotalPoints(const Track& track);
 // The view of `frame` in `views` (sorted by frame), or nullptr.
 const fusion::CameraView* FindView(absl::Span<const fusion::CameraView> views, int64_t frame);
+// The lateral offset, metres, between the mask of `o` and `fruit` projected into `view`:
+// |pixel centroid - projection| x projected depth / fx; nullopt when the point is not in front
+// of the camera.
+std::optional<double> LateralOffsetM(const geometry::CameraModel& camera,
+                                     const fusion::CameraView& view, const Eigen::Vector3d& fruit,
+                                     const fusion::Observation& o);
 // The median lateral offset, metres, between `seen`'s masks and `fruit` projected into their
 // frames: |pixel centroid - projection| x projected depth / fx over `seen`'s observations with a
 // view and the point in front of the camera; nullopt when there is none.
