@@ -98,7 +98,7 @@ absl::Status LocalizeOptions::Validate() const {
 tracking::SphereMergeOptions LocalizeOptions::EffectiveSphereMerge() const {
   tracking::SphereMergeOptions m = sphere_merge;
   if (m.max_shared_distance_fraction == kAutoSharedDistance) {
-    m.max_shared_distance_fraction = segmentation.backend == "builtin" ? 0.6 : 0.0;
+    m.max_shared_distance_fraction = segmentation.backend == "builtin" ? 0.6 : 0.4;
   }
   return m;
 }

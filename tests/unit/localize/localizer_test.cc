@@ -399,12 +399,15 @@ TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
   o.segmentation.backend = "builtin";
   EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.6);
   o.segmentation.backend = "masks";
-  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.0);
-  ASSERT_TRUE(ApplyOptionsJson({{"sphere_merge.max_shared_distance_fraction", 0.4},
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.4);
+  o.segmentation.backend = "onnx";
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.4);
+  o.segmentation.backend = "masks";
+  ASSERT_TRUE(ApplyOptionsJson({{"sphere_merge.max_shared_distance_fraction", 0.3},
                                 {"segmentation.builtin.work_scale", 0.5}},
                                &o)
                   .ok());
-  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().max_shared_distance_fraction, 0.3);
   EXPECT_DOUBLE_EQ(o.segmentation.builtin.work_scale, 0.5);
   EXPECT_EQ(ApplyOptionsJson({{"sphere_merge.max_shared_distance_fraction", -0.5}}, &o).code(),
             absl::StatusCode::kInvalidArgument);
