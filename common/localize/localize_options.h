@@ -86,7 +86,9 @@ struct PipelineOptions {
   // fruits counted but not observable were sized at 0.44-0.90 of their true diameter. Tuning
   // sessions row 101 08-13 / season 11 07-19 / 08-13: 0 gave +4.8 / -7.5 / -1.6 %, 0.8
   // +1.3 / -7.8 / -2.6 %, 0.9 +0.0 / -9.8 / -3.9 % (it also drops observable fruits that are
-  // sized small).
+  // sized small). Later, 1.1 with min_visible_fraction 0.22 was best of seven pairs on the
+  // tuning seeds (sum of absolute session errors 18.6 -> 17.5 points, error events 617 -> 588)
+  // but worse held out (23.4 -> 25.6, season 304 July -3.2 / -3.1 -> -4.6 / -4.5 %).
   double visible_diameter_floor = 0.8;
   // (ours) Only the part of the rule's disc inside the image counts (tracking::DiscImage): a
   // fruit entering or leaving the image is cut by its edge, not hidden, and the simulator's
