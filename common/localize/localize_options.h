@@ -218,12 +218,12 @@ struct LocalizeOptions {
   // them sharing frames); a per-instance detector (masks from the bag, ONNX) does not, and there
   // 0.6 took real neighbours (tuning season 11 08-13 +0.3 -> -1.3 %). So the default, -1, means
   // 0.6 with the built-in backend and 0.4 otherwise. With masks, two counted tracks of one fruit
-  // 0.6-4 cm apart that share a frame or two (a neighbour's merged mask) were a third of the
-  // duplicates left (tuning `s11f` 07-19: 34 of 53). At 0.4 error events (misses + unmatched +
-  // counted non-observable) fell: tuning 632 -> 617 (sum of absolute session errors 18.7 ->
-  // 18.6 points; 0.5: 617, 19.5), held out 385 -> 375 (23.0 -> 23.4; row 202, season 303, row
-  // 505), season 304 730 -> 727 (9.7 -> 9.9). `--param sphere_merge.max_shared_distance_fraction=0`
-  // restores the previous merge with masks.
+  // that share a frame or two (often through a neighbour's merged mask), half of them within
+  // 4 cm, were most of the duplicates left (tuning `s11f` 07-19: 34 of 53). At 0.4 error events
+  // (misses + unmatched + counted non-observable) fell: tuning 632 -> 617 (sum of absolute
+  // session errors 18.7 -> 18.6 points; 0.5: 617, 19.5), held out 385 -> 375 (23.0 -> 23.4; row
+  // 202, season 303, row 505), season 304 730 -> 727 (9.7 -> 9.9).
+  // `--param sphere_merge.max_shared_distance_fraction=0` restores the previous merge with masks.
   // `diameter_floor` (off): each track's diameter in these rules at least that share of the
   // session's median, as pieces are sized from their part. Built-in at 1.0: tuning row 403
   // (10 Hz) +5.8 -> +3.3 %, held-out row 401 +12.9 -> +9.8 %; at 5 Hz the late sessions read
