@@ -18,6 +18,7 @@ add_library(orchard_bag STATIC
   navigation_messages.cc
   pipeline_input.cc
   point_cloud_decoder.cc
+  rosbag_lock.cc
   sensor_profile.cc
   sensor_profile_file.cc
   session_topics.cc

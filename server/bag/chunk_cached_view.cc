@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "server/bag/rosbag_lock.h"
+
 namespace orchard::bag {
 
 ChunkCachedView::ChunkCachedView(BagFile& file, const std::vector<std::string>& topics, int readers)
@@ -12,8 +14,10 @@ ChunkCachedView::ChunkCachedView(BagFile& file, const std::vector<std::string>& 
   const int n = layout_.message_chunks.empty() ? 1 : std::max(1, readers);
   views_.push_back(std::make_unique<rosbag::View>(file.bag(), rosbag::TopicQuery(topics)));
   for (int r = 1; r < n; ++r) {
+    std::unique_lock<std::mutex> lock(RosbagPluginMutex());
     auto bag = std::make_unique<rosbag::Bag>();
     bag->open(file.path(), rosbag::bagmode::Read);
+    lock.unlock();
     views_.push_back(std::make_unique<rosbag::View>(*bag, rosbag::TopicQuery(topics)));
     extra_bags_.push_back(std::move(bag));
   }
@@ -21,6 +25,7 @@ ChunkCachedView::ChunkCachedView(BagFile& file, const std::vector<std::string>& 
 
 ChunkCachedView::~ChunkCachedView() {
   views_.clear();
+  std::lock_guard<std::mutex> lock(RosbagPluginMutex());
   for (std::unique_ptr<rosbag::Bag>& bag : extra_bags_) {
     try {
       bag->close();
@@ -28,6 +33,7 @@ ChunkCachedView::~ChunkCachedView() {
       // Closing a read-only bag only releases the file.
     }
   }
+  extra_bags_.clear();
 }
 
 int64_t ChunkCachedView::ChunkOf(const rosbag::MessageInstance& message) const {

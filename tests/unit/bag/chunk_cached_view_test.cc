@@ -11,6 +11,7 @@
 #include <std_msgs/UInt32.h>
 
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -140,6 +141,26 @@ TEST_P(ChunkCachedViewTest, StopsWhenTheVisitorSaysSo) {
   const std::vector<Message> reference = ReadWithOneView(path, {"/odom", "/mask"});
   ASSERT_EQ(read.messages.size(), 7u);
   EXPECT_EQ(read.messages, std::vector<Message>(reference.begin(), reference.begin() + 7));
+}
+
+// Jobs of two orchards open, read and close bags at the same time; rosbag's plugin loader is not
+// safe for that by itself (rosbag_lock.h).
+TEST(ConcurrentBags, ThreadsOpenReadAndCloseBagsAtOnce) {
+  const std::string path = WriteInterleavedBag("concurrent.bag", rosbag::compression::LZ4);
+  const std::vector<Message> reference = ReadWithOneView(path, {"/odom", "/mask"});
+  constexpr int kThreads = 4, kRounds = 25;
+  std::vector<int> good(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int r = 0; r < kRounds; ++r) {
+        const CachedRead read = ReadCached(path, {"/odom", "/mask"}, 1 + r % 3, 5);
+        good[t] += read.messages == std::vector<Message>(reference.begin(), reference.begin() + 5);
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(good[t], kRounds) << "thread " << t;
 }
 
 INSTANTIATE_TEST_SUITE_P(Compression, ChunkCachedViewTest,
