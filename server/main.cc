@@ -16,6 +16,7 @@
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
+#include "geometry/rig_calibration.h"
 #include "server/api/admin_token.h"
 #include "server/api/grpc_services.h"
 #include "server/api/metrics.h"
@@ -23,7 +24,6 @@
 #include "server/api/service_core.h"
 #include "server/bag/sensor_profile.h"
 #include "server/bag/sensor_profile_file.h"
-#include "geometry/rig_calibration.h"
 #include "server/jobs/job_queue.h"
 #include "server/jobs/localize_job.h"
 #include "server/server_config.h"
@@ -196,7 +196,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--http-addr", c.http_addr, "REST/dashboard listen address (port 0: pick one)")
       ->capture_default_str();
-  app.add_option("--workers", c.workers, "job worker threads")->capture_default_str();
+  app.add_option("--workers", c.workers,
+                 "job worker threads (the jobs of one orchard run one at a time, in order)")
+      ->capture_default_str();
   app.add_option("--max-upload-bytes", c.max_upload_bytes, "largest accepted bag")
       ->capture_default_str();
   app.add_option("--min-free-disk-bytes", c.min_free_disk_bytes,

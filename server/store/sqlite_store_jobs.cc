@@ -116,10 +116,12 @@ absl::StatusOr<std::optional<JobRecord>> SqliteStore::ClaimNextJob(const std::st
     absl::Status s = InTransaction(db, [&]() -> absl::Status {
       ORCHARD_ASSIGN_OR_RETURN(
           Statement st,
-          db.Prepare("UPDATE jobs SET state = 'running', lease_owner = ?, lease_expires = ?, "
-                     "attempts = attempts + 1, start_time = ?, stage = 'starting', "
-                     "fraction = 0, message = '' WHERE id = (SELECT id FROM jobs WHERE state = "
-                     "'queued' ORDER BY id LIMIT 1) RETURNING id"));
+          db.Prepare(
+              "UPDATE jobs SET state = 'running', lease_owner = ?, lease_expires = ?, "
+              "attempts = attempts + 1, start_time = ?, stage = 'starting', "
+              "fraction = 0, message = '' WHERE id = (SELECT id FROM jobs AS q WHERE q.state = "
+              "'queued' AND NOT EXISTS (SELECT 1 FROM jobs AS r WHERE r.state = 'running' "
+              "AND r.orchard_id = q.orchard_id) ORDER BY q.id LIMIT 1) RETURNING id"));
       st.Bind(1, owner).Bind(2, lease_until_ms).Bind(3, NowMs());
       ORCHARD_ASSIGN_OR_RETURN(bool row, st.Step());
       if (!row) return absl::OkStatus();

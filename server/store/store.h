@@ -76,7 +76,10 @@ class Store {
                                                           const PageSpec& page) = 0;
   // Queued: cancelled at once; running: flagged for the worker.
   virtual absl::StatusOr<JobRecord> RequestCancel(int64_t id) = 0;
-  // The oldest queued job, now running under `owner` until lease_until_ms.
+  // The oldest queued job of an orchard with no running job, now running under `owner` until
+  // lease_until_ms. Jobs of one orchard run one at a time in the order they were queued, so
+  // each session's job sees the results of the earlier ones (the camera turn it may reuse,
+  // the sessions an association joins), whatever the number of workers.
   virtual absl::StatusOr<std::optional<JobRecord>> ClaimNextJob(const std::string& owner,
                                                                 int64_t lease_until_ms) = 0;
   virtual absl::Status RenewLease(int64_t job_id, const std::string& owner,

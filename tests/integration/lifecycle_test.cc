@@ -20,7 +20,9 @@ class SlowJobTest : public ServerTest {
 
   // Uploads a bag as a session; returns its CreateSessionResponse.
   v1::CreateSessionResponse StartSession(const std::string& orchard, const std::string& bag) {
-    EXPECT_TRUE(api_->CreateOrchard(orchard).ok());
+    const grpc::Status made = api_->CreateOrchard(orchard);
+    EXPECT_TRUE(made.ok() || made.error_code() == grpc::StatusCode::ALREADY_EXISTS)
+        << StatusText(made);
     auto upload = api_->UploadFile(orchard, bag);
     EXPECT_TRUE(upload.ok()) << upload.status();
     v1::CreateSessionResponse created;
@@ -83,6 +85,37 @@ TEST_F(SlowJobTest, CancelStopsARunningJob) {
   const auto job = nlohmann::json::parse(watch.out);
   EXPECT_EQ(job["state"], "cancelled");
   EXPECT_THAT(watch.err, ::testing::HasSubstr("orchard: error: job " + created.job()));
+}
+
+// Two workers, slow jobs: one orchard's jobs wait for each other, another orchard's run beside.
+class TwoWorkersTest : public SlowJobTest {
+ protected:
+  std::vector<std::string> ServerArgs() const override {
+    return {"--workers", "2", "--job-stage-delay-ms", "400"};
+  }
+
+  int64_t JobTime(const std::string& job, const char* column) {
+    auto t = QueryInt(server_->data_dir() + "/orchard.db",
+                      std::string("SELECT ") + column + " FROM jobs WHERE id = CAST(?1 AS INTEGER)",
+                      job.substr(1));
+    EXPECT_TRUE(t.ok()) << t.status();
+    return t.ok() ? *t : 0;
+  }
+};
+
+TEST_F(TwoWorkersTest, AnOrchardsJobsRunInTurnOtherOrchardsBeside) {
+  const std::string bag = MakeBag("workers.bag");
+  const std::string a1 = StartSession("a", bag).job();
+  const std::string a2 = StartSession("a", bag).job();
+  const std::string b1 = StartSession("b", bag).job();
+  ASSERT_FALSE(a1.empty() || a2.empty() || b1.empty());
+  for (const std::string& job : {a1, a2, b1}) {
+    auto done = api_->WaitForJob(job, std::chrono::seconds(180));
+    ASSERT_TRUE(done.ok()) << done.status();
+    EXPECT_EQ(done->state(), v1::JOB_STATE_SUCCEEDED) << done->error().message();
+  }
+  EXPECT_GE(JobTime(a2, "start_time"), JobTime(a1, "end_time"));
+  EXPECT_LT(JobTime(b1, "start_time"), JobTime(a1, "end_time"));
 }
 
 class RestartTest : public ServerTest {};

@@ -98,18 +98,49 @@ TEST_F(SqliteStoreTest, ClaimsOldestQueuedJobOnce) {
   auto a = AddSession().second;
   auto b = AddSession().second;
   auto first = store_->ClaimNextJob("me", NowMs() + 10000);
-  auto second = store_->ClaimNextJob("me", NowMs() + 10000);
-  auto none = store_->ClaimNextJob("me", NowMs() + 10000);
-  ASSERT_TRUE(first->has_value() && second->has_value());
+  auto waits = store_->ClaimNextJob("me", NowMs() + 10000);  // `a` of the orchard runs
+  ASSERT_TRUE(first->has_value());
   EXPECT_EQ((*first)->id, a.id);
-  EXPECT_EQ((*second)->id, b.id);
-  EXPECT_FALSE(none->has_value());
+  EXPECT_FALSE(waits->has_value());
   EXPECT_EQ((*first)->attempts, 1);
   EXPECT_EQ(store_->GetSession(*a.session_id)->state, SessionState::kProcessing);
+  ASSERT_TRUE(store_->FinishJob(a.id, JobState::kSucceeded, 0, "", "{}").ok());
+  auto second = store_->ClaimNextJob("me", NowMs() + 10000);
+  auto none = store_->ClaimNextJob("me", NowMs() + 10000);
+  ASSERT_TRUE(second->has_value());
+  EXPECT_EQ((*second)->id, b.id);
+  EXPECT_FALSE(none->has_value());
+}
+
+TEST_F(SqliteStoreTest, OrchardsRunSideBySideTheirJobsOneAtATime) {
+  auto a1 = AddSession().second;
+  auto a2 = AddSession().second;
+  auto other = store_->CreateOrchard("other");
+  ASSERT_TRUE(other.ok());
+  const OrchardRecord farm = orchard_;
+  orchard_ = *other;
+  auto b1 = AddSession().second;
+  orchard_ = farm;
+  auto first = store_->ClaimNextJob("w0", NowMs() + 10000);
+  auto beside = store_->ClaimNextJob("w1", NowMs() + 10000);  // a2 waits for a1
+  ASSERT_TRUE(first->has_value() && beside->has_value());
+  EXPECT_EQ((*first)->id, a1.id);
+  EXPECT_EQ((*beside)->id, b1.id);
+  EXPECT_FALSE(store_->ClaimNextJob("w0", NowMs() + 10000)->has_value());
+  EXPECT_EQ(store_->GetJob(a2.id)->state, JobState::kQueued);
+  ASSERT_TRUE(store_->FinishJob(a1.id, JobState::kFailed, 9, "bad bag", "{}").ok());
+  auto next = store_->ClaimNextJob("w0", NowMs() + 10000);
+  ASSERT_TRUE(next->has_value());
+  EXPECT_EQ((*next)->id, a2.id);
 }
 
 TEST_F(SqliteStoreTest, ConcurrentClaimsNeverShareAJob) {
-  for (int i = 0; i < 20; ++i) AddSession();
+  for (int i = 0; i < 20; ++i) {
+    auto o = store_->CreateOrchard("o" + std::to_string(i));
+    ASSERT_TRUE(o.ok());
+    orchard_ = *o;
+    AddSession();
+  }
   std::vector<int64_t> claimed[2];
   std::thread t[2];
   for (int k = 0; k < 2; ++k) {
