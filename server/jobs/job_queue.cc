@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <exception>
+#include <new>
 #include <random>
 
 #include "absl/strings/str_cat.h"
@@ -88,6 +90,24 @@ void JobQueue::WorkerLoop(int index) {
   }
 }
 
+namespace {
+
+// A runner converts its libraries' exceptions where they are thrown; one that escapes fails the
+// job with its message instead of ending the process.
+absl::Status RunGuardedJob(const JobRunner& runner, JobContext& ctx) {
+  try {
+    return runner(ctx);
+  } catch (const std::bad_alloc&) {
+    return absl::ResourceExhaustedError("out of memory");
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("unexpected error: ", e.what()));
+  } catch (...) {
+    return absl::UnknownError("unexpected error of an unknown type");
+  }
+}
+
+}  // namespace
+
 void JobQueue::RunOne(const store::JobRecord& job) {
   spdlog::info("job J{} ({}) session S{} started, attempt {}", job.id, store::ToString(job.kind),
                job.session_id.value_or(0), job.attempts);
@@ -98,7 +118,7 @@ void JobQueue::RunOne(const store::JobRecord& job) {
   if (s.ok()) {
     JobContext ctx(job, store_, blobs_, &stopping_, owner_, options_.lease_ms,
                    options_.stage_delay_ms, [this] { Notify(); });
-    s = it->second(ctx);
+    s = RunGuardedJob(it->second, ctx);
   }
   if (s.ok()) {
     spdlog::info("job J{} succeeded", job.id);
