@@ -18,6 +18,20 @@ std::string MakeOwnerId() {
   return absl::StrCat("orchardd-", getpid(), "-", rd() % 1000000);
 }
 
+// A runner converts its libraries' exceptions where they are thrown; one that escapes fails the
+// job with its message instead of ending the process.
+absl::Status RunGuardedJob(const JobRunner& runner, JobContext& ctx) {
+  try {
+    return runner(ctx);
+  } catch (const std::bad_alloc&) {
+    return absl::ResourceExhaustedError("out of memory");
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("unexpected error: ", e.what()));
+  } catch (...) {
+    return absl::UnknownError("unexpected error of an unknown type");
+  }
+}
+
 }  // namespace
 
 absl::Status JobQueueOptions::Validate() const {
@@ -89,24 +103,6 @@ void JobQueue::WorkerLoop(int index) {
                  [&] { return version_.load() != seen || stopping_.load(); });
   }
 }
-
-namespace {
-
-// A runner converts its libraries' exceptions where they are thrown; one that escapes fails the
-// job with its message instead of ending the process.
-absl::Status RunGuardedJob(const JobRunner& runner, JobContext& ctx) {
-  try {
-    return runner(ctx);
-  } catch (const std::bad_alloc&) {
-    return absl::ResourceExhaustedError("out of memory");
-  } catch (const std::exception& e) {
-    return absl::InternalError(absl::StrCat("unexpected error: ", e.what()));
-  } catch (...) {
-    return absl::UnknownError("unexpected error of an unknown type");
-  }
-}
-
-}  // namespace
 
 void JobQueue::RunOne(const store::JobRecord& job) {
   spdlog::info("job J{} ({}) session S{} started, attempt {}", job.id, store::ToString(job.kind),
