@@ -86,6 +86,9 @@ inline bool IsTerminal(JobState s) {
   return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled;
 }
 
+// The message of a job queued and not yet claimed.
+inline constexpr char kJobWaitingForAWorker[] = "waiting for a worker";
+
 struct JobRecord {
   int64_t id = 0;
   JobKind kind = JobKind::kLocalize;

@@ -9,7 +9,9 @@ namespace {
 constexpr char kJobColumns[] =
     "j.id, j.kind, j.state, j.orchard_id, o.name, j.session_id, j.stage, j.fraction, j.message, "
     "j.error_code, j.error_message, j.result_json, j.params_json, j.attempts, "
-    "j.cancel_requested, j.create_time, j.start_time, j.end_time "
+    "j.cancel_requested, j.create_time, j.start_time, j.end_time, "
+    "(SELECT MIN(r.id) FROM jobs r WHERE r.orchard_id = j.orchard_id AND r.id < j.id AND "
+    "r.state IN ('queued', 'running')) "
     "FROM jobs j JOIN orchards o ON o.id = j.orchard_id";
 
 JobRecord ReadJobRow(const Statement& st) {
@@ -32,6 +34,11 @@ JobRecord ReadJobRow(const Statement& st) {
   j.create_time_ms = st.Int(15);
   j.start_time_ms = st.Int(16);
   j.end_time_ms = st.Int(17);
+  // A queued job waits for a worker, or for its orchard's earlier jobs (ClaimNextJob).
+  if (j.state == JobState::kQueued && j.message == kJobWaitingForAWorker && !st.IsNull(18)) {
+    j.message =
+        absl::StrCat("waiting for J", st.Int(18), ", an earlier job of orchard ", j.orchard);
+  }
   return j;
 }
 

@@ -229,8 +229,12 @@ absl::StatusOr<std::pair<SessionRecord, JobRecord>> SqliteStore::CreateSessionWi
           Statement job,
           db.Prepare("INSERT INTO jobs (kind, orchard_id, session_id, state, params_json, "
                      "create_time, stage, message) VALUES ('localize', ?, ?, 'queued', ?, ?, "
-                     "'queued', 'waiting for a worker')"));
-      job.Bind(1, orchard_id).Bind(2, session_id).Bind(3, job_params_json).Bind(4, now);
+                     "'queued', ?)"));
+      job.Bind(1, orchard_id)
+          .Bind(2, session_id)
+          .Bind(3, job_params_json)
+          .Bind(4, now)
+          .Bind(5, kJobWaitingForAWorker);
       ORCHARD_RETURN_IF_ERROR(job.Run());
       job_id = db.LastInsertId();
       return absl::OkStatus();

@@ -128,6 +128,9 @@ TEST_F(SqliteStoreTest, OrchardsRunSideBySideTheirJobsOneAtATime) {
   EXPECT_EQ((*beside)->id, b1.id);
   EXPECT_FALSE(store_->ClaimNextJob("w0", NowMs() + 10000)->has_value());
   EXPECT_EQ(store_->GetJob(a2.id)->state, JobState::kQueued);
+  EXPECT_EQ(store_->GetJob(a2.id)->message,
+            "waiting for J" + std::to_string(a1.id) + ", an earlier job of orchard farm");
+  EXPECT_EQ(a1.message, kJobWaitingForAWorker);
   ASSERT_TRUE(store_->FinishJob(a1.id, JobState::kFailed, 9, "bad bag", "{}").ok());
   auto next = store_->ClaimNextJob("w0", NowMs() + 10000);
   ASSERT_TRUE(next->has_value());
