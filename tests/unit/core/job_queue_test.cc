@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -43,9 +44,7 @@ class JobQueueTest : public ::testing::Test {
   store::JobRecord WaitForEnd(int64_t job) {
     for (int i = 0; i < 500; ++i) {
       auto j = store_->GetJob(job);
-      if (j.ok() && j->state != store::JobState::kQueued && j->state != store::JobState::kRunning) {
-        return *j;
-      }
+      if (j.ok() && store::IsTerminal(j->state)) return *j;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     ADD_FAILURE() << "job J" << job << " did not end";
@@ -60,7 +59,7 @@ class JobQueueTest : public ::testing::Test {
 };
 
 TEST_F(JobQueueTest, ARunnerThatThrowsFailsItsJobAndTheWorkerGoesOn) {
-  int runs = 0;
+  std::atomic<int> runs{0};
   queue_->Register(store::JobKind::kLocalize, [&](JobContext& ctx) -> absl::Status {
     if (++runs == 1) throw std::runtime_error("plugin factory missing");
     return store_->FinishJob(ctx.job().id, store::JobState::kSucceeded, 0, "", "{}");
