@@ -59,6 +59,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"segmentation.builtin.min_radius_px", &o.segmentation.builtin.min_radius_px},
       {"segmentation.builtin.peak_merge_ratio", &o.segmentation.builtin.peak_merge_ratio},
       {"segmentation.builtin.min_circle_fill", &o.segmentation.builtin.min_circle_fill},
+      {"segmentation.builtin.trim_radius_fraction", &o.segmentation.builtin.trim_radius_fraction},
       {"segmentation.builtin.min_shading", &o.segmentation.builtin.min_shading},
       {"segmentation.builtin.max_mean_hue_margin", &o.segmentation.builtin.max_mean_hue_margin},
       {"segmentation.builtin.round_mean_hue_margin", &o.segmentation.builtin.round_mean_hue_margin},

@@ -34,6 +34,9 @@ absl::Status BuiltinOptions::Validate() const {
   if (!(min_circle_fill >= 0.0 && min_circle_fill <= 1.0)) {
     return absl::InvalidArgumentError("builtin min_circle_fill must be in [0, 1]");
   }
+  if (!(trim_radius_fraction >= 0.0 && trim_radius_fraction <= 1.0)) {
+    return absl::InvalidArgumentError("builtin trim_radius_fraction must be in [0, 1]");
+  }
   if (!(fragment_max_radius_px >= 0.0) || !(fragment_reach >= 0.0) ||
       !(fragment_size_ratio >= 1.0) || !(fragment_image_ratio >= 0.0)) {
     return absl::InvalidArgumentError(

@@ -76,6 +76,13 @@ struct BuiltinOptions {
   // at least min_circle_fill.
   double max_area_to_disc = 3.0;
   double min_circle_fill = 0.45;
+  // A part failing either test is opened with a disc of this fraction of its own radius (a
+  // strip of leaf or shadow in the band, attached to the fruit, is cut off), and the piece
+  // holding its centre is tested once more, without the round-fruit hue margin (0 disables).
+  // Per image it finds 1-5 % more fruit (seed 11, 0.6), but on tuning row 404 the job read
+  // -7.9 / -12.4 / +5.4 / +14.1 % against -8.7 / -12.4 / +1.0 / +8.6 %: the extra parts of
+  // ripe fruit became duplicates. Off.
+  double trim_radius_fraction = 0.0;
 
   // Shading: a sphere shows a brightness gradient and a specular highlight, a flat leaf hardly
   // either. Sphere evidence = max((p90 - p10) / median, (max - median) / median) of the

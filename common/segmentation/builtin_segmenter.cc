@@ -53,7 +53,8 @@ struct Candidate {
 // Small discs next to a much larger one are pieces of it seen between leaves; so are small
 // discs in an image whose fruit are mostly much larger (fruit in one image lie at similar
 // depths, so ripe fruit leave no small discs but pieces).
-std::vector<Instance> DropFragments(std::vector<Candidate> candidates, const BuiltinOptions& o) {
+std::vector<Instance> DropFragments(std::vector<Candidate> candidates, const BuiltinOptions& o,
+                                    std::vector<Instance>* dropped) {
   double median_radius = 0.0;
   if (candidates.size() >= 5) {
     std::vector<float> radii;
@@ -74,7 +75,11 @@ std::vector<Instance> DropFragments(std::vector<Candidate> candidates, const Bui
         fragment = std::hypot(d.x, d.y) <= o.fragment_reach * big.radius;
       }
     }
-    if (!fragment) out.push_back(small.instance);
+    if (!fragment) {
+      out.push_back(small.instance);
+    } else if (dropped) {
+      dropped->push_back(small.instance);
+    }
   }
   return out;
 }
@@ -94,6 +99,12 @@ class FruitFinder {
     if (scale_ < 1.0) cv::resize(bgr, work, cv::Size(), scale_, scale_, cv::INTER_AREA);
     classes_ = FruitColourClasses(work, o, hsv_, green_high_);
     cv::cvtColor(work, value_, cv::COLOR_BGR2GRAY);
+  }
+
+  // Parts dropped by a cue are kept here with the cue's name (for evaluation only).
+  void TraceRejects(std::vector<Instance>* rejected, std::vector<std::string>* reasons) {
+    rejected_ = rejected;
+    reasons_ = reasons;
   }
 
   std::vector<Candidate> Find() {
@@ -131,38 +142,78 @@ class FruitFinder {
       discs = SplitIntoDiscs(blob, o_.fragment_max_radius_px, o_.peak_merge_ratio, parts);
     }
     for (size_t d = 0; d < discs.size(); ++d) {
-      const cv::Mat part = parts == static_cast<int>(d) + 1;
-      const int area = cv::countNonZero(part);
-      if (area < min_work_area_) continue;
-      const double r = discs[d].radius;
-      if (area > o_.max_area_to_disc * M_PI * r * r) continue;
-      std::vector<cv::Point> points;
-      cv::findNonZero(part, points);
-      cv::Point2f centre;
-      float enclosing = 0.0f;
-      cv::minEnclosingCircle(points, centre, enclosing);
-      const double fill = area / (M_PI * std::max(0.5f, enclosing) * std::max(0.5f, enclosing));
-      if (fill < o_.min_circle_fill) continue;
-      const Shading shading = MeasureShading(value_(box), part);
-      const double sphere = std::max(shading.spread, shading.specular);
-      double red = 0.0, hue = 0.0;
-      for (const cv::Point& p : points) {
-        red += classes_.at<uint8_t>(p + box.tl()) == 1;
-        const int h = hsv_.at<cv::Vec3b>(p + box.tl())[0];
-        hue += h >= o_.red_hue_low ? h - 180 : h;
-      }
-      red /= points.size();
-      hue /= points.size();
-      const bool round = fill >= o_.round_min_fill && sphere >= o_.round_min_shading;
-      const int hue_margin = round ? o_.round_mean_hue_margin : o_.max_mean_hue_margin;
-      if (hue > green_high_ + hue_margin) {
-        if (!core && o_.core_retry) RetryCore(part, box);
-        continue;
-      }
-      const double colour = std::max(red, 1.0 - red);
-      if (sphere < o_.min_shading && colour < o_.strong_colour) continue;
-      Keep(part, box, discs[d], fill, sphere);
+      TryPart(parts == static_cast<int>(d) + 1, box, discs[d], core, /*trimmed=*/false);
     }
+  }
+
+  // The shape, colour and shading cues of one disc part; the part is kept or dropped.
+  void TryPart(const cv::Mat& part, const cv::Rect& box, const Disc& disc, bool core,
+               bool trimmed) {
+    const int area = cv::countNonZero(part);
+    if (area < min_work_area_) {
+      Reject(part, box, "small");
+      return;
+    }
+    const double r = disc.radius;
+    if (area > o_.max_area_to_disc * M_PI * r * r) {
+      if (!trimmed && Trim(part, box, disc, core)) return;
+      Reject(part, box, "area");
+      return;
+    }
+    std::vector<cv::Point> points;
+    cv::findNonZero(part, points);
+    cv::Point2f centre;
+    float enclosing = 0.0f;
+    cv::minEnclosingCircle(points, centre, enclosing);
+    const double fill = area / (M_PI * std::max(0.5f, enclosing) * std::max(0.5f, enclosing));
+    if (fill < o_.min_circle_fill) {
+      if (!trimmed && Trim(part, box, disc, core)) return;
+      Reject(part, box, "fill");
+      return;
+    }
+    const Shading shading = MeasureShading(value_(box), part);
+    const double sphere = std::max(shading.spread, shading.specular);
+    double red = 0.0, hue = 0.0;
+    for (const cv::Point& p : points) {
+      red += classes_.at<uint8_t>(p + box.tl()) == 1;
+      const int h = hsv_.at<cv::Vec3b>(p + box.tl())[0];
+      hue += h >= o_.red_hue_low ? h - 180 : h;
+    }
+    red /= points.size();
+    hue /= points.size();
+    const bool round = fill >= o_.round_min_fill && sphere >= o_.round_min_shading && !trimmed;
+    const int hue_margin = round ? o_.round_mean_hue_margin : o_.max_mean_hue_margin;
+    if (hue > green_high_ + hue_margin) {
+      Reject(part, box, core ? "hue (core)" : "hue");
+      if (!core && o_.core_retry) RetryCore(part, box);
+      return;
+    }
+    const double colour = std::max(red, 1.0 - red);
+    if (sphere < o_.min_shading && colour < o_.strong_colour) {
+      Reject(part, box, "shading");
+      return;
+    }
+    Keep(part, box, disc, fill, sphere);
+  }
+
+  // A part that fails the shape tests may be a fruit with a strip of leaf or shadow attached:
+  // opened with a disc of trim_radius_fraction x its own radius, the piece holding its centre
+  // is tried once more. False when there is nothing to try.
+  bool Trim(const cv::Mat& part, const cv::Rect& box, const Disc& disc, bool core) {
+    if (o_.trim_radius_fraction <= 0.0) return false;
+    const int k = static_cast<int>(std::lround(o_.trim_radius_fraction * disc.radius));
+    if (k < 1) return false;
+    cv::Mat opened;
+    cv::morphologyEx(part, opened, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * k + 1, 2 * k + 1)));
+    cv::Mat labels;
+    cv::connectedComponents(opened, labels, 8, CV_32S);
+    const cv::Point c = disc.center;
+    if (!cv::Rect(0, 0, labels.cols, labels.rows).contains(c)) return false;
+    const int label = labels.at<int>(c);
+    if (label == 0) return false;
+    TryPart(labels == label, box, disc, core, /*trimmed=*/true);
+    return true;
   }
 
   // A part too green on average may be a fruit grown together with leaf pixels at the band's
@@ -183,9 +234,26 @@ class FruitFinder {
     ForEachBlob(core, box.tl(), /*core=*/true);
   }
 
-  // Back to full size: the part's box scaled up, its mask resampled.
+  void Reject(const cv::Mat& part, const cv::Rect& box, const char* reason) {
+    if (!rejected_) return;
+    std::optional<Instance> inst = FullSize(part, box);
+    if (!inst) return;
+    rejected_->push_back(std::move(*inst));
+    reasons_->push_back(reason);
+  }
+
   void Keep(const cv::Mat& part, const cv::Rect& box, const Disc& disc, double fill,
             double sphere) {
+    std::optional<Instance> inst = FullSize(part, box);
+    if (!inst) return;
+    inst->score =
+        static_cast<float>(std::clamp(0.5 * fill + 0.5 * std::min(1.0, sphere), 0.0, 1.0));
+    out_.push_back(
+        {std::move(*inst), cv::Point2f(disc.center) + cv::Point2f(box.tl()), disc.radius});
+  }
+
+  // Back to full size: the part's box scaled up, its mask resampled.
+  std::optional<Instance> FullSize(const cv::Mat& part, const cv::Rect& box) const {
     const double s = scale_;
     const cv::Rect local = cv::boundingRect(part);
     const cv::Rect work_box = local + box.tl();
@@ -195,16 +263,11 @@ class FruitFinder {
                  cv::Point(static_cast<int>(std::ceil(work_box.br().x / s)),
                            static_cast<int>(std::ceil(work_box.br().y / s)))) &
         full_image_;
-    if (full_box.empty()) return;
+    if (full_box.empty()) return std::nullopt;
     cv::Mat full_mask;
     cv::resize(part(local), full_mask, full_box.size(), 0, 0, cv::INTER_LINEAR);
     full_mask = full_mask > 127;
-    std::optional<Instance> inst = TightInstance(full_mask, full_box.tl(), min_area_px_);
-    if (!inst) return;
-    inst->score =
-        static_cast<float>(std::clamp(0.5 * fill + 0.5 * std::min(1.0, sphere), 0.0, 1.0));
-    out_.push_back(
-        {std::move(*inst), cv::Point2f(disc.center) + cv::Point2f(box.tl()), disc.radius});
+    return TightInstance(full_mask, full_box.tl(), min_area_px_);
   }
 
   const BuiltinOptions& o_;
@@ -216,16 +279,33 @@ class FruitFinder {
   cv::Mat hsv_, classes_, value_;
   int green_high_ = 0;
   std::vector<Candidate> out_;
+  std::vector<Instance>* rejected_ = nullptr;
+  std::vector<std::string>* reasons_ = nullptr;
 };
 
 }  // namespace
 
 absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::Segment(const cv::Mat& bgr) const {
+  return SegmentTraced(bgr, nullptr, nullptr);
+}
+
+absl::StatusOr<std::vector<Instance>> BuiltinSegmenter::SegmentTraced(
+    const cv::Mat& bgr, std::vector<Instance>* rejected, std::vector<std::string>* reasons) const {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     return absl::InvalidArgumentError("the builtin backend needs a CV_8UC3 BGR image");
   }
+  if ((rejected == nullptr) != (reasons == nullptr)) {
+    return absl::InvalidArgumentError("SegmentTraced needs both or neither of its outputs");
+  }
+  FruitFinder finder(bgr, options_, min_area_px_);
+  finder.TraceRejects(rejected, reasons);
+  std::vector<Instance> fragments;
   std::vector<Instance> out =
-      DropFragments(FruitFinder(bgr, options_, min_area_px_).Find(), options_);
+      DropFragments(finder.Find(), options_, rejected ? &fragments : nullptr);
+  for (Instance& f : fragments) {
+    rejected->push_back(std::move(f));
+    reasons->push_back("fragment");
+  }
   for (size_t i = 0; i < out.size(); ++i) out[i].label = static_cast<int>(i) + 1;
   return out;
 }

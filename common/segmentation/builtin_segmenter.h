@@ -17,6 +17,11 @@ class BuiltinSegmenter : public Segmenter {
   BuiltinSegmenter(const BuiltinOptions& options, int min_area_px)
       : options_(options), min_area_px_(min_area_px) {}
   absl::StatusOr<std::vector<Instance>> Segment(const cv::Mat& bgr) const override;
+  // Segment, also returning each disc part that was dropped and why ("area", "fill", "hue",
+  // "shading", "fragment"; `reasons[i]` belongs to `rejected[i]`): for evaluating the cues.
+  absl::StatusOr<std::vector<Instance>> SegmentTraced(const cv::Mat& bgr,
+                                                      std::vector<Instance>* rejected,
+                                                      std::vector<std::string>* reasons) const;
   std::string Name() const override { return "builtin"; }
 
  private:

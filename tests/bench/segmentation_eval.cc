@@ -11,6 +11,11 @@
 // holds (visible_px >= gt_min_visible_px and visible_px / full_px >= gt_visible_fraction_min)
 // and visible_px >= --min-px; a detection that matches a visible fruit outside that set is
 // neither a true nor a false positive.
+//
+// With the builtin backend, `--misses FILE` writes each missed fruit (its best IoU, the share of it
+// any detection covers, the share in the colour band, its colour, and the dropped part that
+// covers most of it with the cue that dropped it), `--rejects FILE` the cues of every dropped
+// part, and `--dump DIR` also `<stem>_parts.png` (kept and dropped parts, tinted by cue).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -31,6 +36,7 @@
 #include "orchard_model.h"
 #include "ray_caster.h"
 #include "scenario.h"
+#include "segmentation/builtin_segmenter.h"
 #include "segmentation/fruit_colour.h"
 #include "segmentation/segmenter.h"
 #include "session_world.h"
@@ -97,9 +103,23 @@ int Render(const std::string& dir, const std::string& scenario, uint64_t seed, i
   return 0;
 }
 
+// Pixels of the instance on each true fruit (label -> count).
+std::map<int, int> OverlapByFruit(const Instance& inst, const cv::Mat& labels) {
+  std::map<int, int> overlap;
+  for (int y = 0; y < inst.box.height; ++y) {
+    const auto* m = inst.mask.ptr<uint8_t>(y);
+    const auto* l = labels.ptr<uint16_t>(inst.box.y + y) + inst.box.x;
+    for (int x = 0; x < inst.box.width; ++x) {
+      if (m[x] && l[x]) ++overlap[l[x]];
+    }
+  }
+  return overlap;
+}
+
 // Per instance: what the builtin's cues might use, for offline analysis.
 void WriteFeatures(std::ofstream& out, const std::string& stem, const cv::Mat& bgr,
-                   const std::vector<Instance>& found, const std::vector<int>& matched) {
+                   const std::vector<Instance>& found, const std::vector<int>& matched,
+                   const std::vector<std::string>* reasons = nullptr) {
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
   cv::Mat value;
@@ -141,8 +161,9 @@ void WriteFeatures(std::ofstream& out, const std::string& stem, const cv::Mat& b
         << "," << m_in[1] << "," << m_in[2] << "," << s_in[0] << "," << s_in[1] << "," << s_in[2]
         << "," << m_ring[0] << "," << m_ring[1] << "," << m_ring[2] << ","
         << (p90 - p10) / std::max(1.0, p50) << "," << (vmax - p50) / std::max(1.0, p50) << ","
-        << lap_mean[0] << "," << inst.area_px / (M_PI * std::max(0.5f, r) * std::max(0.5f, r))
-        << "\n";
+        << lap_mean[0] << "," << inst.area_px / (M_PI * std::max(0.5f, r) * std::max(0.5f, r));
+    if (reasons) out << "," << (*reasons)[d];
+    out << "\n";
   }
 }
 
@@ -155,8 +176,21 @@ struct Score {
 };
 
 int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& options, int min_px,
-         const std::string& dump, const std::string& features_path) {
+         const std::string& dump, const std::string& features_path, const std::string& misses_path,
+         const std::string& rejects_path) {
   cv::setNumThreads(1);
+  std::ofstream rejects;
+  if (!rejects_path.empty()) {
+    rejects.open(rejects_path);
+    rejects << "stem,match,area,score,h,s,v,h_sd,s_sd,v_sd,ring_h,ring_s,ring_v,shading,"
+               "specular,lap,fill,reason\n";
+  }
+  std::ofstream misses;
+  if (!misses_path.empty()) {
+    misses.open(misses_path);
+    misses << "stem,label,visible_px,full_px,best_iou,covered,band,band_open,h,s,v,leaf_hue,green_"
+              "high,reject,reject_cover,reject_area,x,y,w,h\n";
+  }
   std::ofstream features;
   if (!features_path.empty()) {
     features.open(features_path);
@@ -181,6 +215,7 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
     const cv::Mat bgr = cv::imread(stem + ".png", cv::IMREAD_COLOR);
     const cv::Mat labels = cv::imread(stem + "_labels.png", cv::IMREAD_UNCHANGED);
     std::map<int, bool> eligible;
+    std::map<int, std::pair<int, int>> sizes;  // label -> visible, full px
     std::ifstream gt(stem + "_gt.csv");
     std::string line;
     std::getline(gt, line);
@@ -188,6 +223,7 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       int label = 0, visible = 0, full = 0, ok = 0;
       if (std::sscanf(line.c_str(), "%d,%d,%d,%d", &label, &visible, &full, &ok) == 4) {
         eligible[label] = ok && visible >= min_px;
+        sizes[label] = {visible, full};
       }
     }
     // CPU time of this thread (OpenCV runs single-threaded here): one core's cost.
@@ -207,18 +243,21 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
         if (row[x]) ++true_area[row[x]];
       }
     }
+    // The builtin's dropped parts and their cues, for the misses, rejects and dump outputs.
+    std::vector<Instance> rejected;
+    std::vector<std::string> reasons;
+    if (options.backend == "builtin" && (misses.is_open() || rejects.is_open() || !dump.empty())) {
+      const orchard::segmentation::BuiltinSegmenter traced(options.builtin, options.min_area_px);
+      if (!traced.SegmentTraced(bgr, &rejected, &reasons).ok()) {
+        rejected.clear();
+        reasons.clear();
+      }
+    }
     // Candidate (IoU, detection, fruit) pairs, matched greedily by IoU.
     std::vector<std::tuple<double, int, int>> pairs;
     for (size_t d = 0; d < found->size(); ++d) {
       const Instance& inst = (*found)[d];
-      std::map<int, int> overlap;
-      for (int y = 0; y < inst.box.height; ++y) {
-        const auto* m = inst.mask.ptr<uint8_t>(y);
-        const auto* l = labels.ptr<uint16_t>(inst.box.y + y) + inst.box.x;
-        for (int x = 0; x < inst.box.width; ++x) {
-          if (m[x] && l[x]) ++overlap[l[x]];
-        }
-      }
+      const std::map<int, int> overlap = OverlapByFruit(inst, labels);
       for (const auto& [fruit, inter] : overlap) {
         const double iou = static_cast<double>(inter) / (inst.area_px + true_area[fruit] - inter);
         if (iou >= 0.5) pairs.emplace_back(iou, static_cast<int>(d), fruit);
@@ -246,14 +285,7 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       score.fp += m == 0;
       if (m != 0) continue;
       const Instance& inst = (*found)[d];
-      std::map<int, int> on;  // fruit label -> pixels of the detection on it
-      for (int y = 0; y < inst.box.height; ++y) {
-        const auto* m = inst.mask.ptr<uint8_t>(y);
-        const auto* l = labels.ptr<uint16_t>(inst.box.y + y) + inst.box.x;
-        for (int x = 0; x < inst.box.width; ++x) {
-          if (m[x] && l[x]) ++on[l[x]];
-        }
-      }
+      const std::map<int, int> on = OverlapByFruit(inst, labels);
       int on_fruit = 0, most = 0, main_fruit = 0;
       for (const auto& [fruit, n] : on) {
         on_fruit += n;
@@ -264,7 +296,69 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       score.fp_piece += matched_fruit[main_fruit];
     }
     for (const auto& [fruit, ok] : eligible) score.fn += ok && !matched_fruit[fruit];
+    if (misses.is_open()) {
+      cv::Mat covered = cv::Mat::zeros(labels.size(), CV_8UC1);
+      for (const Instance& inst : *found) covered(inst.box).setTo(255, inst.mask);
+      const double leaf = orchard::segmentation::LeafHue(hsv);
+      cv::Mat band_hsv;
+      int green_high = 0;
+      const cv::Mat band =
+          orchard::segmentation::FruitColourClasses(bgr, options.builtin, band_hsv, green_high) > 0;
+      cv::Mat opened;
+      const cv::Mat cross = cv::getStructuringElement(
+          cv::MORPH_CROSS, cv::Size(options.builtin.morph_size, options.builtin.morph_size));
+      cv::morphologyEx(band, opened, cv::MORPH_OPEN, cross);
+      for (const auto& [fruit, ok] : eligible) {
+        if (!ok || matched_fruit[fruit]) continue;
+        const cv::Mat where = labels == fruit;
+        double best = 0.0;
+        for (const Instance& inst : *found) {
+          const int inter = cv::countNonZero(where(inst.box) & inst.mask);
+          if (inter > 0) {
+            best = std::max(best,
+                            static_cast<double>(inter) / (inst.area_px + true_area[fruit] - inter));
+          }
+        }
+        const cv::Scalar mean = cv::mean(hsv, where);
+        misses << stem << "," << fruit << "," << sizes[fruit].first << "," << sizes[fruit].second
+               << "," << best << ","
+               << static_cast<double>(cv::countNonZero(where & covered)) /
+                      std::max(1, true_area[fruit])
+               << "," << cv::countNonZero(where & band) / std::max(1.0, 1.0 * true_area[fruit])
+               << "," << cv::countNonZero(where & opened) / std::max(1.0, 1.0 * true_area[fruit])
+               << "," << mean[0] << "," << mean[1] << "," << mean[2] << "," << leaf << ","
+               << green_high;
+        size_t worst = rejected.size();
+        int worst_cover = 0;
+        for (size_t r = 0; r < rejected.size(); ++r) {
+          const int inter = cv::countNonZero(where(rejected[r].box) & rejected[r].mask);
+          if (inter > worst_cover) worst_cover = inter, worst = r;
+        }
+        if (worst < rejected.size()) {
+          misses << "," << reasons[worst] << ","
+                 << worst_cover / std::max(1.0, 1.0 * true_area[fruit]) << ","
+                 << rejected[worst].area_px;
+        } else {
+          misses << ",none,0,0";
+        }
+        const cv::Rect fruit_box = cv::boundingRect(where);
+        misses << "," << fruit_box.x << "," << fruit_box.y << "," << fruit_box.width << ","
+               << fruit_box.height << "\n";
+      }
+    }
     if (features.is_open()) WriteFeatures(features, stem, bgr, *found, matched_det);
+    if (rejects.is_open() && options.backend == "builtin") {
+      // Each dropped part: 1 when it would match an eligible fruit (IoU >= 0.5), 2 another fruit.
+      std::vector<int> match(rejected.size(), 0);
+      for (size_t r = 0; r < rejected.size(); ++r) {
+        const Instance& inst = rejected[r];
+        for (const auto& [fruit, inter] : OverlapByFruit(inst, labels)) {
+          const double iou = static_cast<double>(inter) / (inst.area_px + true_area[fruit] - inter);
+          if (iou >= 0.5) match[r] = eligible[fruit] ? 1 : 2;
+        }
+      }
+      WriteFeatures(rejects, stem, bgr, rejected, match, &reasons);
+    }
     if (!dump.empty()) {
       cv::Mat overlay = bgr.clone();
       for (size_t d = 0; d < found->size(); ++d) {
@@ -282,6 +376,23 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       }
       fs::create_directories(dump);
       cv::imwrite(dump + "/" + fs::path(stem).filename().string() + "_eval.png", overlay);
+      if (options.backend == "builtin") {
+        // Kept parts cyan; dropped ones tinted by cue: area blue, fill yellow, hue green,
+        // shading white, others purple.
+        cv::Mat parts = bgr.clone();
+        for (size_t r = 0; r < rejected.size(); ++r) {
+          const std::string& why = reasons[r];
+          const cv::Scalar tint = why == "area"      ? cv::Scalar(255, 0, 0)
+                                  : why == "fill"    ? cv::Scalar(0, 255, 255)
+                                  : why == "shading" ? cv::Scalar(255, 255, 255)
+                                  : why[0] == 'h'    ? cv::Scalar(0, 255, 0)
+                                                     : cv::Scalar(128, 0, 128);
+          parts(rejected[r].box).setTo(tint, rejected[r].mask);
+        }
+        for (const Instance& inst : *found)
+          parts(inst.box).setTo(cv::Scalar(255, 255, 0), inst.mask);
+        cv::imwrite(dump + "/" + fs::path(stem).filename().string() + "_parts.png", parts);
+      }
     }
   }
   std::printf("%-10s %6s %5s %5s %7s %6s %5s %5s %9s %7s %8s %8s\n", "date", "frames", "tp", "fp",
@@ -357,6 +468,9 @@ int main(int argc, char** argv) {
   eval->add_option("--dump", dump, "write overlays (cyan tp, magenta fp, red fn) here");
   std::string features_path;
   eval->add_option("--features", features_path, "per-instance cue values (CSV) here");
+  std::string misses_path, rejects_path;
+  eval->add_option("--rejects", rejects_path, "per dropped builtin part: cues, reason (CSV)");
+  eval->add_option("--misses", misses_path, "per missed fruit: best IoU, cover, colour (CSV)");
   CLI::App* stats = app.add_subcommand("stats", "hue/saturation histograms of DIR");
   stats->add_option("dir", dir)->required();
   int stats_min_s = 60;
@@ -385,10 +499,11 @@ int main(int argc, char** argv) {
   eval->add_option("--merge-ratio", b.peak_merge_ratio);
   eval->add_option("--max-area-to-disc", b.max_area_to_disc);
   eval->add_option("--min-circle-fill", b.min_circle_fill);
+  eval->add_option("--trim", b.trim_radius_fraction);
   eval->add_option("--min-shading", b.min_shading);
   eval->add_option("--strong-colour", b.strong_colour);
   CLI11_PARSE(app, argc, argv);
   if (stats->parsed()) return Stats(dir, stats_min_s);
   if (render->parsed()) return Render(dir, scenario, seed, frames, sets);
-  return Eval(dir, options, min_px, dump, features_path);
+  return Eval(dir, options, min_px, dump, features_path, misses_path, rejects_path);
 }

@@ -238,6 +238,57 @@ TEST(BuiltinSegmenter, AShadedRoundFruitMayBeGreenerThanTheBand) {
   EXPECT_LT(iou, 0.3);
 }
 
+// A red fruit with thin strips of fruit colour running out of it (leaf veins or shadow at the
+// band's edge): the part is too ragged for the circle-fill test.
+cv::Mat FruitWithStrips(cv::Point centre, int radius) {
+  cv::Mat image = Leaves(cv::Size(300, 200), 12);
+  DrawFruit(image, centre, radius, cv::Vec3d(40, 35, 190));
+  const cv::Scalar red(40, 35, 170);
+  cv::line(image, centre, centre + cv::Point(24, 2), red, 4);
+  cv::line(image, centre, centre + cv::Point(-3, -24), red, 4);
+  cv::line(image, centre, centre + cv::Point(-17, 17), red, 4);
+  return image;
+}
+
+TEST(BuiltinSegmenter, TracedSegmentationNamesTheCueThatDroppedAPart) {
+  const cv::Point centre(150, 100);
+  const cv::Mat image = FruitWithStrips(centre, 12);
+  const BuiltinSegmenter segmenter = Segmenter();
+  std::vector<Instance> rejected;
+  std::vector<std::string> reasons;
+  absl::StatusOr<std::vector<Instance>> traced =
+      segmenter.SegmentTraced(image, &rejected, &reasons);
+  ASSERT_TRUE(traced.ok()) << traced.status();
+  absl::StatusOr<std::vector<Instance>> plain = segmenter.Segment(image);
+  ASSERT_TRUE(plain.ok());
+  ASSERT_EQ(traced->size(), plain->size());
+  for (size_t i = 0; i < plain->size(); ++i) EXPECT_EQ((*traced)[i].box, (*plain)[i].box);
+
+  double iou = 0.0;
+  Best(*traced, centre, 12, image.size(), iou);
+  EXPECT_LT(iou, 0.3);
+  ASSERT_EQ(rejected.size(), reasons.size());
+  const Instance* dropped = Best(rejected, centre, 12, image.size(), iou);
+  ASSERT_NE(dropped, nullptr);
+  EXPECT_GE(iou, 0.4);
+  EXPECT_EQ(reasons[dropped - rejected.data()], "fill");
+
+  EXPECT_EQ(segmenter.SegmentTraced(image, &rejected, nullptr).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(BuiltinSegmenter, TrimmingCutsStripsOffARaggedFruit) {
+  const cv::Point centre(150, 100);
+  const cv::Mat image = FruitWithStrips(centre, 12);
+  BuiltinOptions options;
+  options.trim_radius_fraction = 0.6;
+  ExpectDisc(options, image, centre, 12, /*present=*/true, 1);
+  options.trim_radius_fraction = 0.0;
+  ExpectDisc(options, image, centre, 12, /*present=*/false, 0);
+  options.trim_radius_fraction = 1.5;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(BuiltinSegmenter, RejectsNonColourImages) {
   EXPECT_EQ(Segmenter().Segment(cv::Mat::zeros(10, 10, CV_8UC1)).status().code(),
             absl::StatusCode::kInvalidArgument);
