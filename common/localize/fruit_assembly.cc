@@ -11,6 +11,7 @@
 #include "sizing/size_estimate.h"
 #include "tracking/count_rule.h"
 #include "tracking/fragment_merge.h"
+#include "tracking/miss_rate.h"
 #include "tracking/reidentify.h"
 #include "tracking/sphere_merge.h"
 #include "tracking/visibility_rule.h"
@@ -153,6 +154,19 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     summary.fragment_merges_refused_lateral += merge.merges_refused_lateral;
     return absl::OkStatus();
   };
+  // The detector's miss rate; above the option's, one-frame gaps count as seen.
+  auto misses = [&]() {
+    const tracking::GapCounts gaps =
+        tracking::CountGaps(tracks, options.missed_frames.min_observations);
+    summary.estimated_miss_rate = gaps.MissRate();
+    const double from = options.missed_frames.fill_from_miss_rate;
+    summary.missed_frames_filled =
+        from > 0.0 && gaps.tracks > 0 && summary.estimated_miss_rate >= from;
+    if (summary.missed_frames_filled) {
+      count_options.filled_gap_frames =
+          std::max(count_options.filled_gap_frames, options.missed_frames.filled_gap_frames);
+    }
+  };
   auto count = [&]() -> absl::Status {
     ORCHARD_RETURN_IF_ERROR(timer.Begin("count", 0.3));
     ORCHARD_ASSIGN_OR_RETURN(
@@ -164,9 +178,11 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
   };
   if (options.pipeline.count_after_reid) {
     ORCHARD_RETURN_IF_ERROR(reid());
+    misses();
     ORCHARD_RETURN_IF_ERROR(fragments());
     ORCHARD_RETURN_IF_ERROR(count());
   } else {
+    misses();
     ORCHARD_RETURN_IF_ERROR(count());
     ORCHARD_RETURN_IF_ERROR(reid());
   }
@@ -299,6 +315,10 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
         pipeline.min_visible_frames = options.small_fruit.min_visible_frames;
         pipeline.visible_filled_gap_frames =
             std::max(pipeline.visible_filled_gap_frames, options.small_fruit.filled_gap_frames);
+      }
+      if (summary.missed_frames_filled) {
+        pipeline.visible_filled_gap_frames =
+            std::max(pipeline.visible_filled_gap_frames, options.missed_frames.filled_gap_frames);
       }
       ApplyVisibilityRule(pipeline, input, summary, sizes, positions, kept);
     }

@@ -300,6 +300,20 @@ struct LocalizeOptions {
     // / +3.5 %: a shift up, not fewer errors.
     int filled_gap_frames = 0;
   } small_fruit;
+  // (ours) The rules above were tuned with a detector that misses 10 % of the visible fruit per
+  // frame. One that misses more breaks more of a fruit's runs: with the simulator's
+  // mask_miss_rate 0.25, tuning row 404 read -2.6 / -3.8 / -3.9 / -2.2 % against +1.5 / +1.4 /
+  // +1.0 / +4.3 %. When the session's estimated miss rate (tracking/miss_rate.h: one-frame gaps
+  // of the tracks with at least min_observations masks, after re-identification) reaches
+  // fill_from_miss_rate, a gap of at most filled_gap_frames frames counts as seen in the count
+  // rule and the visibility rule (the larger of each and this): -1.1 / -1.9 / -2.0 / -0.5 %.
+  // At 10 % misses the estimate reads 0.09-0.11 and nothing changes (filling there overcounts:
+  // +5.3 / +2.9 / +1.5 / +8.1 %). 0: off.
+  struct MissedFramesOptions {
+    double fill_from_miss_rate = 0.15;
+    int min_observations = 6;
+    int filled_gap_frames = 1;
+  } missed_frames;
   sizing::SizingOptions sizing;
   TreeOptions trees;
   // (ours) The session's map frame on the earth, from its GPS fixes: places lat/lon tree layouts.

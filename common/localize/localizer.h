@@ -75,6 +75,8 @@ struct LocalizeSummary {
   double median_apparent_diameter_m = 0.0;   // the same at the masks' depths, metres
   bool small_fruit_rules = false;            // LocalizeOptions::small_fruit applied
   double walk_speed_mps = 0.0;               // median camera speed between frames
+  double estimated_miss_rate = 0.0;          // the detector's, per frame (tracking/miss_rate.h)
+  bool missed_frames_filled = false;         // LocalizeOptions::missed_frames applied
   int64_t fruits = 0;
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;

@@ -5,6 +5,7 @@ add_library(orchard_tracking
   fragment_merge.cc
   frame_tracker.cc
   merge_groups.cc
+  miss_rate.cc
   projected_mask.cc
   reidentify.cc
   sphere_merge.cc

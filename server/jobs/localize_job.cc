@@ -140,6 +140,8 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"median_apparent_diameter_m", s.median_apparent_diameter_m},
           {"small_fruit_rules", s.small_fruit_rules},
           {"walk_speed_mps", s.walk_speed_mps},
+          {"estimated_miss_rate", s.estimated_miss_rate},
+          {"missed_frames_filled", s.missed_frames_filled},
           {"tracker_pairs_refused_lateral", s.tracker_pairs_refused_lateral},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},

@@ -28,6 +28,17 @@ LocalizeOptions MaskOptions() {
   return o;
 }
 
+// The scene fed to a localizer with `options`, finished.
+LocalizeResult Localize(const SyntheticScene& scene, const LocalizeOptions& options) {
+  auto localizer = SessionLocalizer::Create(options);
+  EXPECT_TRUE(localizer.ok()) << localizer.status();
+  if (!localizer.ok()) return {};
+  EXPECT_TRUE(testing::Feed(scene, localizer->get()).ok());
+  auto result = (*localizer)->Finish(nullptr);
+  EXPECT_TRUE(result.ok()) << result.status();
+  return result.ok() ? *std::move(result) : LocalizeResult{};
+}
+
 // Each true fruit's nearest estimate, or -1 when none is within 5 cm.
 std::vector<int> MatchFruits(const SyntheticScene& scene, const LocalizeResult& result) {
   std::vector<int> match;
@@ -171,12 +182,7 @@ TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmall
     o.pipeline.min_visible_frames = 1000;
     o.small_fruit.max_session_diameter_m = gate_m;
     o.small_fruit.min_visible_frames = 3;
-    auto localizer = SessionLocalizer::Create(o);
-    EXPECT_TRUE(localizer.ok()) << localizer.status();
-    EXPECT_TRUE(testing::Feed(scene, localizer->get()).ok());
-    auto result = (*localizer)->Finish(nullptr);
-    EXPECT_TRUE(result.ok()) << result.status();
-    return *std::move(result);
+    return Localize(scene, o);
   };
   const LocalizeResult large = run(0.02);  // the scene's fruits are larger
   EXPECT_FALSE(large.summary.small_fruit_rules);
@@ -191,6 +197,40 @@ TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmall
   EXPECT_TRUE(small.summary.small_fruit_rules);
   EXPECT_EQ(small.fruits.size(), scene.fruits.size()) << small.summary.BriefReport();
   EXPECT_NE(small.summary.BriefReport().find("(small-fruit rules)"), std::string::npos);
+}
+
+TEST(SessionLocalizerTest, MissedFramesCountAsSeenWhenTheDetectorMissesOften) {
+  auto run = [&](double miss, double fill_from) {
+    SceneOptions scene_options;
+    scene_options.mask_miss_rate = miss;
+    scene_options.duration_s = 8.0;
+    const SyntheticScene scene = MakeScene(scene_options);
+    LocalizeOptions o = MaskOptions();
+    o.missed_frames.fill_from_miss_rate = fill_from;
+    return Localize(scene, o);
+  };
+  const LocalizeResult clean = run(0.0, 0.15);
+  EXPECT_DOUBLE_EQ(clean.summary.estimated_miss_rate, 0.0);
+  EXPECT_FALSE(clean.summary.missed_frames_filled);
+  const LocalizeResult filled = run(0.35, 0.15);
+  EXPECT_GT(filled.summary.estimated_miss_rate, 0.2) << filled.summary.BriefReport();
+  EXPECT_TRUE(filled.summary.missed_frames_filled);
+  EXPECT_NE(filled.summary.BriefReport().find("(missed frames filled)"), std::string::npos);
+  const LocalizeResult off = run(0.35, 0.0);
+  EXPECT_FALSE(off.summary.missed_frames_filled);
+  EXPECT_NEAR(off.summary.estimated_miss_rate, filled.summary.estimated_miss_rate, 1e-12);
+  EXPECT_GT(filled.fruits.size(), off.fruits.size()) << off.summary.BriefReport();
+  EXPECT_LE(filled.fruits.size(), clean.fruits.size());
+}
+
+TEST(OptionsTableTest, MissedFramesKeysAreSetAndValidated) {
+  LocalizeOptions o;
+  ASSERT_TRUE(ApplyOptionsJson({{"missed_frames.fill_from_miss_rate", 0.3}}, &o).ok());
+  EXPECT_DOUBLE_EQ(o.missed_frames.fill_from_miss_rate, 0.3);
+  EXPECT_EQ(ApplyOptionsJson({{"missed_frames.fill_from_miss_rate", 1.5}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ApplyOptionsJson({{"missed_frames.filled_gap_frames", 0}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(SessionLocalizerTest, WithoutDepthGatingTheWallPullsFruitsBack) {

@@ -87,6 +87,8 @@ SyntheticScene MakeScene(const SceneOptions& o) {
     s.scans.push_back(std::move(scan));
   }
   int64_t index = 0;
+  std::mt19937 miss_rng(o.seed + 1);
+  std::bernoulli_distribution missed(o.mask_miss_rate);
   for (double t = 0.2; t <= o.duration_s - 0.2; t += 1.0 / o.camera_rate_hz) {
     fusion::CameraFrame f;
     f.index = index++;
@@ -100,6 +102,11 @@ SyntheticScene MakeScene(const SceneOptions& o) {
         auto [hit, range] = CastRay(s, origin, dir.normalized());
         (void)range;
         if (hit >= 0) labels.at<uint16_t>(v, u) = static_cast<uint16_t>(hit + 1);
+      }
+    }
+    if (o.mask_miss_rate > 0.0) {
+      for (size_t k = 0; k < s.fruits.size(); ++k) {
+        if (missed(miss_rng)) labels.setTo(0, labels == static_cast<uint16_t>(k + 1));
       }
     }
     f.labels = labels;

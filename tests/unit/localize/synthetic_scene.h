@@ -33,6 +33,7 @@ struct SceneOptions {
   double speed_mps = 0.5;
   double camera_rate_hz = 5.0;
   double range_noise_m = 0.003;
+  double mask_miss_rate = 0.0;  // each fruit's mask is left out of a frame with this probability
   unsigned seed = 7;
 };
 

@@ -1,6 +1,7 @@
 add_executable(tracking_test
   count_rule_test.cc
   fragment_merge_test.cc
+  miss_rate_test.cc
   frame_tracker_test.cc
   projected_mask_test.cc
   reidentify_test.cc
