@@ -159,9 +159,11 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
     const tracking::GapCounts gaps =
         tracking::CountGaps(tracks, options.missed_frames.min_observations);
     summary.estimated_miss_rate = gaps.MissRate();
+    summary.miss_rate_steps = gaps.next_frame + gaps.one_missed;
     const double from = options.missed_frames.fill_from_miss_rate;
-    summary.missed_frames_filled =
-        from > 0.0 && gaps.tracks > 0 && summary.estimated_miss_rate >= from;
+    summary.missed_frames_filled = from > 0.0 && summary.miss_rate_steps > 0 &&
+                                   summary.miss_rate_steps >= options.missed_frames.min_steps &&
+                                   summary.estimated_miss_rate >= from;
     if (summary.missed_frames_filled) {
       count_options.filled_gap_frames =
           std::max(count_options.filled_gap_frames, options.missed_frames.filled_gap_frames);

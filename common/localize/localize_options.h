@@ -306,13 +306,17 @@ struct LocalizeOptions {
   // +1.0 / +4.3 %. When the session's estimated miss rate (tracking/miss_rate.h: one-frame gaps
   // of the tracks with at least min_observations masks, after re-identification) reaches
   // fill_from_miss_rate, a gap of at most filled_gap_frames frames counts as seen in the count
-  // rule and the visibility rule (the larger of each and this): -1.1 / -1.9 / -2.0 / -0.5 %.
-  // At 10 % misses the estimate reads 0.09-0.11 and nothing changes (filling there overcounts:
-  // +5.3 / +2.9 / +1.5 / +8.1 %). 0: off.
+  // rule and the visibility rule (the larger of each and this): -1.1 / -1.9 / -2.0 / -0.5 %
+  // (estimated 21-22 %). At 10 % misses the estimate reads 0.08-0.11 and nothing changes
+  // (filling there overcounts: +5.3 / +2.9 / +1.5 / +8.1 %); at 18 % it reads 0.16, where
+  // filling already overcounts too (+0.8 / +1.9 / +1.5 / +5.4 % against -0.4 / +0.5 / -1.0 /
+  // +2.2 %). 0: off. A session with fewer than min_steps steps (about 40
+  // fruit) is too small to tell: at 10 % misses and 400 steps the estimate's spread is 0.02.
   struct MissedFramesOptions {
-    double fill_from_miss_rate = 0.15;
+    double fill_from_miss_rate = 0.19;
     int min_observations = 6;
     int filled_gap_frames = 1;
+    int min_steps = 400;
   } missed_frames;
   sizing::SizingOptions sizing;
   TreeOptions trees;

@@ -76,6 +76,7 @@ struct LocalizeSummary {
   bool small_fruit_rules = false;            // LocalizeOptions::small_fruit applied
   double walk_speed_mps = 0.0;               // median camera speed between frames
   double estimated_miss_rate = 0.0;          // the detector's, per frame (tracking/miss_rate.h)
+  int64_t miss_rate_steps = 0;               // the steps it was estimated from
   bool missed_frames_filled = false;         // LocalizeOptions::missed_frames applied
   int64_t fruits = 0;
   int64_t fruits_sized = 0;

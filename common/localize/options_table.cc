@@ -214,6 +214,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"missed_frames.fill_from_miss_rate", &o.missed_frames.fill_from_miss_rate},
       {"missed_frames.min_observations", &o.missed_frames.min_observations},
       {"missed_frames.filled_gap_frames", &o.missed_frames.filled_gap_frames},
+      {"missed_frames.min_steps", &o.missed_frames.min_steps},
   };
 }
 

@@ -141,6 +141,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"small_fruit_rules", s.small_fruit_rules},
           {"walk_speed_mps", s.walk_speed_mps},
           {"estimated_miss_rate", s.estimated_miss_rate},
+          {"miss_rate_steps", s.miss_rate_steps},
           {"missed_frames_filled", s.missed_frames_filled},
           {"tracker_pairs_refused_lateral", s.tracker_pairs_refused_lateral},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},

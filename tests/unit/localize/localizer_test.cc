@@ -200,27 +200,38 @@ TEST(SessionLocalizerTest, SmallFruitRulesReplaceTheFrameCountsInSessionsOfSmall
 }
 
 TEST(SessionLocalizerTest, MissedFramesCountAsSeenWhenTheDetectorMissesOften) {
-  auto run = [&](double miss, double fill_from) {
+  // 12 fruit in view for much of an 8 s walk: about 110 steps, so the test asks for 50 (a session
+  // of an orchard row has thousands; the default asks for 400).
+  auto run = [&](double miss, double fill_from, int min_steps) {
     SceneOptions scene_options;
     scene_options.mask_miss_rate = miss;
     scene_options.duration_s = 8.0;
     const SyntheticScene scene = MakeScene(scene_options);
     LocalizeOptions o = MaskOptions();
     o.missed_frames.fill_from_miss_rate = fill_from;
+    o.missed_frames.min_steps = min_steps;
     return Localize(scene, o);
   };
-  const LocalizeResult clean = run(0.0, 0.15);
+  const int min_steps = 50;
+  const double from = LocalizeOptions().missed_frames.fill_from_miss_rate;
+  const LocalizeResult clean = run(0.0, from, min_steps);
   EXPECT_DOUBLE_EQ(clean.summary.estimated_miss_rate, 0.0);
   EXPECT_FALSE(clean.summary.missed_frames_filled);
-  const LocalizeResult filled = run(0.35, 0.15);
-  EXPECT_GT(filled.summary.estimated_miss_rate, 0.2) << filled.summary.BriefReport();
+  const LocalizeResult filled = run(0.35, from, min_steps);
+  EXPECT_GT(filled.summary.estimated_miss_rate, std::max(0.2, from))
+      << filled.summary.BriefReport();
+  EXPECT_GE(filled.summary.miss_rate_steps, min_steps) << filled.summary.BriefReport();
   EXPECT_TRUE(filled.summary.missed_frames_filled);
   EXPECT_NE(filled.summary.BriefReport().find("(missed frames filled)"), std::string::npos);
-  const LocalizeResult off = run(0.35, 0.0);
+  const LocalizeResult off = run(0.35, 0.0, min_steps);
   EXPECT_FALSE(off.summary.missed_frames_filled);
   EXPECT_NEAR(off.summary.estimated_miss_rate, filled.summary.estimated_miss_rate, 1e-12);
   EXPECT_GT(filled.fruits.size(), off.fruits.size()) << off.summary.BriefReport();
   EXPECT_LE(filled.fruits.size(), clean.fruits.size());
+  // Too few steps to tell: the same misses, nothing filled.
+  const LocalizeResult small = run(0.35, from, filled.summary.miss_rate_steps + 1);
+  EXPECT_FALSE(small.summary.missed_frames_filled);
+  EXPECT_EQ(small.fruits.size(), off.fruits.size());
 }
 
 TEST(OptionsTableTest, MissedFramesKeysAreSetAndValidated) {
@@ -230,6 +241,8 @@ TEST(OptionsTableTest, MissedFramesKeysAreSetAndValidated) {
   EXPECT_EQ(ApplyOptionsJson({{"missed_frames.fill_from_miss_rate", 1.5}}, &o).code(),
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(ApplyOptionsJson({{"missed_frames.filled_gap_frames", 0}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ApplyOptionsJson({{"missed_frames.min_steps", -1}}, &o).code(),
             absl::StatusCode::kInvalidArgument);
 }
 
