@@ -310,8 +310,8 @@ struct LocalizeOptions {
   // (estimated 21-22 %). At 10 % misses the estimate reads 0.08-0.11 and nothing changes
   // (filling there overcounts: +5.3 / +2.9 / +1.5 / +8.1 %); at 18 % it reads 0.16, where
   // filling already overcounts too (+0.8 / +1.9 / +1.5 / +5.4 % against -0.4 / +0.5 / -1.0 /
-  // +2.2 %). 0: off. A session with fewer than min_steps steps (about 40
-  // fruit) is too small to tell: at 10 % misses and 400 steps the estimate's spread is 0.02.
+  // +2.2 %). 0: off. A session with fewer than min_steps steps (about 40 fruit) is too small to
+  // tell: at 10 % misses and 400 steps the estimate's spread is 0.02.
   struct MissedFramesOptions {
     double fill_from_miss_rate = 0.19;
     int min_observations = 6;
