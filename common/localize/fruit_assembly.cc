@@ -160,10 +160,12 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
         tracking::CountGaps(tracks, options.missed_frames.min_observations);
     summary.estimated_miss_rate = gaps.MissRate();
     summary.miss_rate_steps = gaps.next_frame + gaps.one_missed;
+    const bool judged = options.segmentation.backend != "builtin" && summary.miss_rate_steps > 0 &&
+                        summary.miss_rate_steps >= options.missed_frames.min_steps;
     const double from = options.missed_frames.fill_from_miss_rate;
-    summary.missed_frames_filled = from > 0.0 && summary.miss_rate_steps > 0 &&
-                                   summary.miss_rate_steps >= options.missed_frames.min_steps &&
-                                   summary.estimated_miss_rate >= from;
+    summary.missed_frames_filled = judged && from > 0.0 && summary.estimated_miss_rate >= from;
+    summary.more_visible_frames =
+        judged && summary.estimated_miss_rate < options.missed_frames.more_visible_below_miss_rate;
     if (summary.missed_frames_filled) {
       count_options.filled_gap_frames =
           std::max(count_options.filled_gap_frames, options.missed_frames.filled_gap_frames);
@@ -322,6 +324,7 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
         pipeline.visible_filled_gap_frames =
             std::max(pipeline.visible_filled_gap_frames, options.missed_frames.filled_gap_frames);
       }
+      if (summary.more_visible_frames) ++pipeline.min_visible_frames;
       ApplyVisibilityRule(pipeline, input, summary, sizes, positions, kept);
     }
 

@@ -87,10 +87,13 @@ absl::Status LocalizeOptions::Validate() const {
     return absl::InvalidArgumentError("rig: camera_time_offset_s must be within +-1 s");
   }
   if (!(missed_frames.fill_from_miss_rate >= 0.0 && missed_frames.fill_from_miss_rate <= 1.0) ||
+      !(missed_frames.more_visible_below_miss_rate >= 0.0 &&
+        missed_frames.more_visible_below_miss_rate <= 1.0) ||
       missed_frames.min_observations < 2 || missed_frames.filled_gap_frames < 1 ||
       missed_frames.min_steps < 0) {
     return absl::InvalidArgumentError(
-        "missed_frames.fill_from_miss_rate must be in [0, 1], min_observations >= 2, "
+        "missed_frames.fill_from_miss_rate and more_visible_below_miss_rate must be in [0, 1], "
+        "min_observations >= 2, "
         "filled_gap_frames >= 1, min_steps >= 0");
   }
   if (!(small_fruit.max_session_diameter_m >= 0.0) || small_fruit.min_total_frames < 0 ||

@@ -312,8 +312,16 @@ struct LocalizeOptions {
   // filling already overcounts too (+0.8 / +1.9 / +1.5 / +5.4 % against -0.4 / +0.5 / -1.0 /
   // +2.2 %). 0: off. A session with fewer than min_steps steps (about 40 fruit) is too small to
   // tell: at 10 % misses and 400 steps the estimate's spread is 0.02.
+  // The other way, below more_visible_below_miss_rate the visibility rule asks for one more
+  // well-seen mask (pipeline.min_visible_frames and small_fruit.min_visible_frames): a better
+  // detector lets more slivers and pieces through. Row 404 at mask_miss_rate 0.05 (estimated
+  // 5-6 %): +3.4 / +2.9 / +3.9 / +5.9 % -> +3.4 / -1.0 / 0.0 / +1.1 %. 0: off.
+  // Neither applies to the built-in segmenter: the estimate assumes misses that come and go
+  // from frame to frame, as a learned detector's do, while the built-in misses the same fruit
+  // frame after frame (it reads 3-6 % at a per-image recall of 0.5-0.75).
   struct MissedFramesOptions {
     double fill_from_miss_rate = 0.19;
+    double more_visible_below_miss_rate = 0.07;
     int min_observations = 6;
     int filled_gap_frames = 1;
     int min_steps = 400;

@@ -21,7 +21,10 @@ std::string LocalizeSummary::BriefReport() const {
       tree_source.empty() ? "none" : tree_source, refinement_converged ? "usable" : "not used",
       median_mask_px, 100.0 * median_apparent_diameter_m,
       small_fruit_rules ? " (small-fruit rules)" : "", walk_speed_mps, 100.0 * estimated_miss_rate,
-      miss_rate_steps, missed_frames_filled ? " (missed frames filled)" : "");
+      miss_rate_steps,
+      missed_frames_filled  ? " (missed frames filled)"
+      : more_visible_frames ? " (one more well-seen mask asked)"
+                            : "");
 }
 
 }  // namespace orchard::localize

@@ -77,7 +77,8 @@ struct LocalizeSummary {
   double walk_speed_mps = 0.0;               // median camera speed between frames
   double estimated_miss_rate = 0.0;          // the detector's, per frame (tracking/miss_rate.h)
   int64_t miss_rate_steps = 0;               // the steps it was estimated from
-  bool missed_frames_filled = false;         // LocalizeOptions::missed_frames applied
+  bool missed_frames_filled = false;         // LocalizeOptions::missed_frames: gaps filled
+  bool more_visible_frames = false;          // ... or one more well-seen mask asked for
   int64_t fruits = 0;
   int64_t fruits_sized = 0;
   int64_t fruits_with_tree = 0;

@@ -212,6 +212,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"small_fruit.min_visible_frames", &o.small_fruit.min_visible_frames},
       {"small_fruit.filled_gap_frames", &o.small_fruit.filled_gap_frames},
       {"missed_frames.fill_from_miss_rate", &o.missed_frames.fill_from_miss_rate},
+      {"missed_frames.more_visible_below_miss_rate", &o.missed_frames.more_visible_below_miss_rate},
       {"missed_frames.min_observations", &o.missed_frames.min_observations},
       {"missed_frames.filled_gap_frames", &o.missed_frames.filled_gap_frames},
       {"missed_frames.min_steps", &o.missed_frames.min_steps},

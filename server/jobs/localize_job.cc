@@ -143,6 +143,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"estimated_miss_rate", s.estimated_miss_rate},
           {"miss_rate_steps", s.miss_rate_steps},
           {"missed_frames_filled", s.missed_frames_filled},
+          {"more_visible_frames", s.more_visible_frames},
           {"tracker_pairs_refused_lateral", s.tracker_pairs_refused_lateral},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},

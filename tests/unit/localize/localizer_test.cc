@@ -217,11 +217,21 @@ TEST(SessionLocalizerTest, MissedFramesCountAsSeenWhenTheDetectorMissesOften) {
   const LocalizeResult clean = run(0.0, from, min_steps);
   EXPECT_DOUBLE_EQ(clean.summary.estimated_miss_rate, 0.0);
   EXPECT_FALSE(clean.summary.missed_frames_filled);
+  // A detector that misses nothing: one more well-seen mask is asked for, and each of the
+  // scene's 12 fruit has it.
+  EXPECT_TRUE(clean.summary.more_visible_frames);
+  EXPECT_NE(clean.summary.BriefReport().find("(one more well-seen mask asked)"), std::string::npos);
+  SceneOptions clean_options;
+  clean_options.duration_s = 8.0;
+  const SyntheticScene clean_scene = MakeScene(clean_options);
+  for (int match : MatchFruits(clean_scene, clean))
+    EXPECT_GE(match, 0) << clean.summary.BriefReport();
   const LocalizeResult filled = run(0.35, from, min_steps);
   EXPECT_GT(filled.summary.estimated_miss_rate, std::max(0.2, from))
       << filled.summary.BriefReport();
   EXPECT_GE(filled.summary.miss_rate_steps, min_steps) << filled.summary.BriefReport();
   EXPECT_TRUE(filled.summary.missed_frames_filled);
+  EXPECT_FALSE(filled.summary.more_visible_frames);
   EXPECT_NE(filled.summary.BriefReport().find("(missed frames filled)"), std::string::npos);
   const LocalizeResult off = run(0.35, 0.0, min_steps);
   EXPECT_FALSE(off.summary.missed_frames_filled);
@@ -243,6 +253,8 @@ TEST(OptionsTableTest, MissedFramesKeysAreSetAndValidated) {
   EXPECT_EQ(ApplyOptionsJson({{"missed_frames.filled_gap_frames", 0}}, &o).code(),
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(ApplyOptionsJson({{"missed_frames.min_steps", -1}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ApplyOptionsJson({{"missed_frames.more_visible_below_miss_rate", -0.1}}, &o).code(),
             absl::StatusCode::kInvalidArgument);
 }
 
