@@ -160,7 +160,7 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
         tracking::CountGaps(tracks, options.missed_frames.min_observations);
     summary.estimated_miss_rate = gaps.MissRate();
     summary.miss_rate_steps = gaps.next_frame + gaps.one_missed;
-    const bool judged = options.segmentation.backend != "builtin" && summary.miss_rate_steps > 0 &&
+    const bool judged = options.segmentation.backend == "masks" && summary.miss_rate_steps > 0 &&
                         summary.miss_rate_steps >= options.missed_frames.min_steps;
     const double from = options.missed_frames.fill_from_miss_rate;
     summary.missed_frames_filled = judged && from > 0.0 && summary.estimated_miss_rate >= from;

@@ -316,9 +316,10 @@ struct LocalizeOptions {
   // well-seen mask (pipeline.min_visible_frames and small_fruit.min_visible_frames): a better
   // detector lets more slivers and pieces through. Row 404 at mask_miss_rate 0.05 (estimated
   // 5-6 %): +3.4 / +2.9 / +3.9 / +5.9 % -> +3.4 / -1.0 / 0.0 / +1.1 %. 0: off.
-  // Neither applies to the built-in segmenter: the estimate assumes misses that come and go
-  // from frame to frame, as a learned detector's do, while the built-in misses the same fruit
-  // frame after frame (it reads 3-6 % at a per-image recall of 0.5-0.75).
+  // Both apply only to masks from the bag: the estimate assumes misses that come and go from
+  // frame to frame, as the simulated detector's do. The built-in segmenter misses the same fruit
+  // frame after frame (it reads 3-6 % at a per-image recall of 0.5-0.75), and an ONNX model's
+  // misses were not measured; a detector whose misses persist would read low here.
   struct MissedFramesOptions {
     double fill_from_miss_rate = 0.19;
     double more_visible_below_miss_rate = 0.07;
