@@ -1,6 +1,7 @@
 add_library(orchard_fusion
   extrinsic_check.cc
   fuse_frame.cc
+  ouster_packets.cc
   point_window.cc
   pose_corrector.cc
   projection.cc
@@ -13,4 +14,5 @@ target_include_directories(orchard_fusion SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(orchard_fusion PUBLIC
   orchard_geometry orchard_base ${OpenCV_LIBS} Eigen3::Eigen
   absl::status absl::statusor absl::strings absl::flat_hash_map)
+target_link_libraries(orchard_fusion PRIVATE nlohmann_json::nlohmann_json)
 orchard_warnings(orchard_fusion)
