@@ -32,5 +32,5 @@ target_include_directories(orchard_bag SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(orchard_bag
   PUBLIC absl::status absl::statusor absl::strings absl::str_format
          nlohmann_json::nlohmann_json orchard_geometry ${OpenCV_LIBS}
-  PRIVATE Rosbag::storage)
+  PRIVATE Rosbag::storage orchard_fusion)
 orchard_warnings(orchard_bag)

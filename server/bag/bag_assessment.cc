@@ -197,15 +197,6 @@ class Assessor {
     }
     if (packets.state == InputState::kUsed && metadata.state == InputState::kUsed) {
       out_.lidar_source = "ouster_packets";
-      if (!kOusterPacketDecoderAvailable) {
-        Warn(absl::StrCat(
-            "LiDAR only as raw Ouster packets on ", packets.topic, " (metadata ", metadata.topic,
-            "): the packet decoder is not available yet, so the session job "
-            "cannot turn them into scans; record ",
-            Describe(SpecFor(PipelineInput::kLidarPoints),
-                     points.profile_topic.empty() ? "/ouster/points" : points.profile_topic),
-            " with the Ouster driver"));
-      }
       return;
     }
     std::string error = absl::StrCat("no LiDAR source: ", points.note);
@@ -257,10 +248,10 @@ class Assessor {
       MarkUnused(PipelineInput::kImuPackets,
                  absl::StrCat("IMU messages on ", imu.topic, " are used"));
     } else if (imu_packets.state == InputState::kUsed) {
-      if (!kOusterPacketDecoderAvailable) {
+      if (!kOusterImuPacketDecoderAvailable) {
         Warn(absl::StrCat("IMU only as raw Ouster packets on ", imu_packets.topic,
-                          ": the packet decoder is not available yet; scans "
-                          "are deskewed from odometry only"));
+                          ": IMU packets are not decoded; scans are deskewed "
+                          "from odometry only"));
       }
     } else if (imu.state != InputState::kDisabled) {
       Warn(absl::StrCat("no IMU: ", imu.note, "; scans are deskewed from odometry only"));

@@ -11,6 +11,7 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <cmath>
@@ -23,6 +24,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "fusion/ouster_packets.h"
 #include "server/bag/bag_error.h"
 #include "server/bag/bag_file.h"
 #include "server/bag/calibration_messages.h"
@@ -30,6 +32,7 @@
 #include "server/bag/frame_pairing.h"
 #include "server/bag/image_decoder.h"
 #include "server/bag/navigation_messages.h"
+#include "server/bag/ouster_messages.h"
 #include "server/bag/pipeline_input.h"
 #include "server/bag/point_cloud_decoder.h"
 #include "server/bag/session_topics.h"
@@ -119,7 +122,59 @@ class SessionStreamer {
     return read;
   }
 
+  // The sensor metadata of raw Ouster packets: the first message on its topic, in the first bag
+  // that has one.
+  absl::Status LoadOusterMetadata(const std::vector<std::string>& paths) {
+    const std::string& topic = topics_.lidar_metadata;
+    for (const std::string& path : paths) {
+      absl::StatusOr<std::unique_ptr<BagFile>> file = BagFile::Open(path);
+      if (!file.ok()) return file.status();
+      path_ = path;
+      std::optional<std::string> json;
+      double stamp = 0.0;
+      absl::Status user_error;
+      absl::Status read = RunGuarded(path, [&] {
+        rosbag::View view((*file)->bag(), rosbag::TopicQuery(topic));
+        for (const rosbag::MessageInstance& message : view) {
+          if (message.getDataType() != "std_msgs/String") {
+            user_error = WrongType(message, PipelineInput::kLidarMetadata);
+            break;
+          }
+          auto text = Instantiate<std_msgs::String>(message);
+          if (!text.ok()) {
+            user_error = text.status();
+            break;
+          }
+          json = (*text)->data;
+          stamp = message.getTime().toSec();
+          break;
+        }
+        return absl::OkStatus();
+      });
+      if (!user_error.ok()) return user_error;
+      if (!read.ok()) return read;
+      if (!json) continue;
+      absl::StatusOr<fusion::OusterSensorInfo> info = fusion::ParseOusterMetadata(*json);
+      if (!info.ok()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(At(topic, stamp), " (", path, "): ", info.status().message()));
+      }
+      ouster_.emplace(*std::move(info));
+      return absl::OkStatus();
+    }
+    return absl::FailedPreconditionError(
+        absl::StrCat("no message on the Ouster metadata topic ", topic, ": the lidar packets on ",
+                     topics_.lidar_packets, " cannot be turned into points without it"));
+  }
+
   absl::Status Finish() {
+    if (ouster_) {
+      if (std::optional<fusion::LidarScan> last = ouster_->Flush()) {
+        if (absl::Status sent = DeliverScan(*std::move(last), topics_.lidar_packets); !sent.ok()) {
+          return sent;
+        }
+      }
+    }
     pairer_.Finish();
     finishing_ = true;
     return DrainFrames(INFINITY);
@@ -228,6 +283,10 @@ class SessionStreamer {
       if (type != "sensor_msgs/PointCloud2") return WrongType(message, PipelineInput::kLidarPoints);
       return HandleScan(message);
     }
+    if (topic == topics_.lidar_packets) {
+      if (type != "ouster_ros/PacketMsg") return WrongType(message, PipelineInput::kLidarPackets);
+      return HandlePacket(message);
+    }
     if (topic == topics_.image) {
       if (type == "sensor_msgs/Image") return HandleImage<sensor_msgs::Image>(message, false);
       if (type == "sensor_msgs/CompressedImage") {
@@ -279,6 +338,34 @@ class SessionStreamer {
     ++stats_.scans;
     stats_.points += scan->points.size();
     if (absl::Status sent = sink_.OnScan(*std::move(scan)); !sent.ok()) return sent;
+    return DrainFrames(now_s_);
+  }
+
+  // Packets carry no header: the bag time of the first packet of a frame dates its scan. A packet
+  // that does not decode (size or measurement id) is skipped.
+  absl::Status HandlePacket(const rosbag::MessageInstance& message) {
+    auto packet = Instantiate<ouster_ros::PacketMsg>(message);
+    if (!packet.ok()) return packet.status();
+    const std::string& topic = message.getTopic();
+    const double stamp = message.getTime().toSec();
+    ++stats_.decoded[topic];
+    absl::StatusOr<std::optional<fusion::LidarScan>> done =
+        ouster_->Add((*packet)->buf.data(), (*packet)->buf.size(), stamp);
+    if (!done.ok()) {
+      Skip("corrupt message", topic, stamp, std::string(done.status().message()));
+      return absl::OkStatus();
+    }
+    if (!done->has_value()) return absl::OkStatus();
+    return DeliverScan(**std::move(done), topic);
+  }
+
+  absl::Status DeliverScan(fusion::LidarScan scan, const std::string& topic) {
+    const double stamp = scan.stamp_s;
+    AdvanceTime(stamp);
+    if (!CheckStamp(topic, stamp)) return DrainFrames(now_s_);
+    ++stats_.scans;
+    stats_.points += scan.points.size();
+    if (absl::Status sent = sink_.OnScan(std::move(scan)); !sent.ok()) return sent;
     return DrainFrames(now_s_);
   }
 
@@ -512,6 +599,7 @@ class SessionStreamer {
   std::map<std::pair<std::string, std::string>, geometry::Pose> static_transforms_;
   std::map<std::string, int> warnings_by_kind_;
   std::optional<geometry::CameraModel> camera_;
+  std::optional<fusion::OusterScanBuilder> ouster_;
   double now_s_ = -INFINITY;
   int64_t next_index_ = 0;
   bool finishing_ = false;
@@ -532,7 +620,11 @@ absl::Status StreamSession(const std::vector<std::string>& bag_paths, const Sens
   absl::StatusOr<SessionTopics> topics =
       ResolveSessionTopics(bag_paths, profile, options.require_masks, options.clock_jump_s);
   if (!topics.ok()) return topics.status();
+  const bool packets = !topics->lidar_packets.empty();
   SessionStreamer streamer(*std::move(topics), profile, options, sink, out);
+  if (packets) {
+    if (absl::Status loaded = streamer.LoadOusterMetadata(bag_paths); !loaded.ok()) return loaded;
+  }
   for (const std::string& path : bag_paths) {
     if (absl::Status streamed = streamer.StreamBag(path); !streamed.ok()) return streamed;
   }

@@ -149,9 +149,13 @@ class SensorSink {
 //    wrong type on a topic; a message the decoders cannot read by design
 //    (unsupported image encoding, big-endian or unusual point layout,
 //    distortion model other than plumb_bob) naming topic, stamp and cause.
-//  - FailedPrecondition: a required stream is missing (images, LiDAR points,
-//    odometry, masks when require_masks), or the LiDAR exists only as raw
-//    Ouster packets (not decoded).
+//  - FailedPrecondition: a required stream is missing (images, LiDAR points
+//    or Ouster packets with their metadata, odometry, masks when
+//    require_masks).
+// Raw Ouster packets (ouster_ros/PacketMsg) become one scan per frame id in
+// the sensor frame (fusion/ouster_packets.h), dated by the bag time of the
+// frame's first packet; bad metadata is InvalidArgument naming the topic, a
+// packet that does not decode is skipped as "corrupt message".
 //  - NotFound / DataLoss / InvalidArgument from opening or reading a bag
 //    (bag_error.h), naming the file.
 // A damaged payload in one message (e.g. an image shorter than step * height,

@@ -58,9 +58,10 @@ struct PipelineInputSpec {
 const std::vector<PipelineInputSpec>& PipelineInputSpecs();
 const PipelineInputSpec& SpecFor(PipelineInput input);
 
-// Whether raw Ouster packets can be turned into scans yet. While false, a
-// packet-only bag counts as having a LiDAR source but the inspector warns.
-inline constexpr bool kOusterPacketDecoderAvailable = false;
+// Raw Ouster lidar packets are turned into scans (fusion/ouster_packets.h);
+// raw IMU packets are not decoded yet: a bag with IMU only as packets gets a
+// warning from the inspector.
+inline constexpr bool kOusterImuPacketDecoderAvailable = false;
 
 }  // namespace orchard::bag
 

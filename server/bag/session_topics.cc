@@ -18,7 +18,7 @@ namespace orchard::bag {
 std::vector<std::string> SessionTopics::All() const {
   std::vector<std::string> out;
   for (const std::string* topic :
-       {&points, &image, &camera_info, &odometry, &masks, &tf_static, &imu, &gps}) {
+       {&points, &lidar_packets, &image, &camera_info, &odometry, &masks, &tf_static, &imu, &gps}) {
     if (!topic->empty() && std::find(out.begin(), out.end(), *topic) == out.end()) {
       out.push_back(*topic);
     }
@@ -105,16 +105,9 @@ absl::StatusOr<SessionTopics> ResolveSessionTopics(const std::vector<std::string
   if (absl::Status processable = CheckProcessable(assessment); !processable.ok()) {
     return processable;
   }
-  if (assessment.lidar_source != "points") {
-    const InputAssessment& packets = assessment.Input(PipelineInput::kLidarPackets);
-    return absl::FailedPreconditionError(absl::StrCat(
-        assessment.path, " cannot be processed: the LiDAR is only recorded as raw Ouster packets",
-        packets.topic.empty() ? ""
-                              : absl::StrCat(" on ", packets.topic, " (", packets.datatype, ")"),
-        ", which the session job does not decode; record the point clouds (",
-        profile.points_topic.empty() ? "/ouster/points" : profile.points_topic,
-        ", sensor_msgs/PointCloud2) with the Ouster driver, or replay the packets through "
-        "ouster-ros and record its point clouds"));
+  if (assessment.lidar_source == "ouster_packets") {
+    out.lidar_packets = assessment.TopicFor(PipelineInput::kLidarPackets);
+    out.lidar_metadata = assessment.TopicFor(PipelineInput::kLidarMetadata);
   }
   out.points = assessment.TopicFor(PipelineInput::kLidarPoints);
   out.image = assessment.TopicFor(PipelineInput::kImage);

@@ -21,6 +21,9 @@ namespace orchard::bag {
 struct SessionTopics {
   // The topic read for each stream, "" when none.
   std::string points;
+  // Raw Ouster packets and their sensor metadata, when the bags have no points.
+  std::string lidar_packets;
+  std::string lidar_metadata;
   std::string image;
   std::string camera_info;
   std::string odometry;
@@ -31,7 +34,7 @@ struct SessionTopics {
   std::vector<std::string> warnings;  // the assessment's
   std::vector<BagSummary> bags;       // per bag, in the given order
 
-  std::vector<std::string> All() const;  // the non-empty ones
+  std::vector<std::string> All() const;  // the non-empty ones, but the metadata
 };
 
 // The merged summary of several bags of one session: per topic, counts
@@ -39,9 +42,8 @@ struct SessionTopics {
 BagSummary MergeSummaries(const std::vector<BagSummary>& bags);
 
 // Errors: those of InspectBag; FailedPrecondition from CheckProcessable
-// (missing images, LiDAR, odometry), when the LiDAR exists only as raw
-// Ouster packets (not decoded), or when `require_masks` and no masks topic
-// is found; InvalidArgument when a bag starts more than `clock_jump_s`
+// (missing images, LiDAR, odometry), or when `require_masks` and no masks
+// topic is found; InvalidArgument when a bag starts more than `clock_jump_s`
 // before the previous one ends (wrong order or overlapping bags).
 absl::StatusOr<SessionTopics> ResolveSessionTopics(const std::vector<std::string>& bag_paths,
                                                    const SensorProfile& profile, bool require_masks,

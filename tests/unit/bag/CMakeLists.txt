@@ -14,7 +14,7 @@ add_executable(bag_test
   simple_yaml_test.cc
   test_bag_writer.cc
 )
-target_link_libraries(bag_test PRIVATE orchard_bag Rosbag::storage
+target_link_libraries(bag_test PRIVATE orchard_bag orchard_fusion Rosbag::storage
   GTest::gmock GTest::gtest GTest::gtest_main)
 target_compile_definitions(bag_test PRIVATE
   ORCHARD_SHARED_DIR="${ORCHARD_SHARED_DIR}")

@@ -26,45 +26,12 @@
 #include <utility>
 #include <vector>
 
+#include "fusion/ouster_packets.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "server/bag/ouster_messages.h"
 #include "tests/unit/bag/test_bag_writer.h"
-
-// A stand-in for ouster_ros/PacketMsg (uint8[] buf) so a bag can hold raw packets.
-namespace ouster_test {
-struct PacketMsg {
-  std::vector<uint8_t> buf;
-};
-}  // namespace ouster_test
-
-namespace ros::message_traits {
-template <>
-struct MD5Sum<ouster_test::PacketMsg> {
-  static const char* value() { return "4f7b5949e76f86d01e96b0e33ba9b5e3"; }
-  static const char* value(const ouster_test::PacketMsg&) { return value(); }
-};
-template <>
-struct DataType<ouster_test::PacketMsg> {
-  static const char* value() { return "ouster_ros/PacketMsg"; }
-  static const char* value(const ouster_test::PacketMsg&) { return value(); }
-};
-template <>
-struct Definition<ouster_test::PacketMsg> {
-  static const char* value() { return "uint8[] buf\n"; }
-  static const char* value(const ouster_test::PacketMsg&) { return value(); }
-};
-}  // namespace ros::message_traits
-
-namespace ros::serialization {
-template <>
-struct Serializer<ouster_test::PacketMsg> {
-  template <typename Stream, typename T>
-  inline static void allInOne(Stream& stream, T m) {
-    stream.next(m.buf);
-  }
-  ROS_DECLARE_ALLINONE_SERIALIZER
-};
-}  // namespace ros::serialization
+#include "tests/unit/fusion/ouster_packet_encoder.h"
 
 namespace orchard::bag {
 namespace {
@@ -508,24 +475,86 @@ TEST(FrameSourceTest, MissingRequiredStreamsNameWhatIsMissing) {
   }
 }
 
-TEST(FrameSourceTest, RawOusterPacketsAreNotDecoded) {
+// A 4-beam, 16-column Ouster at 10 Hz in the low-data profile, 4 columns to a packet.
+constexpr char kSmallOusterMetadata[] = R"({
+  "lidar_mode": "16x10",
+  "data_format": {"columns_per_frame": 16, "columns_per_packet": 4, "pixels_per_column": 4,
+                  "udp_profile_lidar": "RNG15_RFL8_NIR8"},
+  "beam_altitude_angles": [10, 0, -10, -20], "beam_azimuth_angles": [0, 0, 0, 0],
+  "lidar_origin_to_beam_origin_mm": 0,
+  "lidar_to_sensor_transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})";
+
+// The rig's bag with raw packets instead of point clouds: 10 frames a second, each of 4 packets
+// recorded as their last column is measured; every pixel 2 m away but beam 0's, which has none.
+BagBuilder PacketBag(const std::string& metadata, int corrupt_packet = -1) {
   RigOptions options;
   options.points = false;
   BagBuilder bag = RigBag(options);
-  std_msgs::String metadata;
-  metadata.data = "{\"lidar_mode\": \"512x10\"}";
-  bag.Add("/ouster/metadata", 0.0, metadata);
-  for (int i = 0; i < 20; ++i) {
-    bag.Add("/ouster/lidar_packets", 0.01 * i, ouster_test::PacketMsg{std::vector<uint8_t>(64, 1)});
+  std_msgs::String text;
+  text.data = metadata;
+  bag.Add("/ouster/metadata", 0.0, text);
+  absl::StatusOr<fusion::OusterSensorInfo> info = fusion::ParseOusterMetadata(kSmallOusterMetadata);
+  const auto range = [](int, int row) { return row == 0 ? 0u : 2000u; };
+  int n = 0;
+  for (int frame = 0; frame < 10; ++frame) {
+    for (int first = 0; first < 16; first += 4, ++n) {
+      const uint64_t t0 = 1'000'000'000ull * frame / 10;
+      std::vector<uint8_t> bytes =
+          fusion::testing::EncodePacket(*info, frame, first, range, t0, 6'250'000);
+      if (n == corrupt_packet) bytes.resize(100);
+      bag.Add("/ouster/lidar_packets", 0.1 * frame + 0.00625 * (first + 3),
+              ouster_ros::PacketMsg{bytes});
+    }
   }
-  const std::string path = bag.Write();
+  return bag;
+}
+
+TEST(FrameSourceTest, RawOusterPacketsBecomeScans) {
+  const std::string path = PacketBag(kSmallOusterMetadata).Write();
+  RecordingSink sink;
+  StreamStats stats;
+  ASSERT_TRUE(Stream({path}, sink, stats).ok());
+  ASSERT_EQ(sink.scans.size(), 10u);
+  EXPECT_EQ(stats.scans, 10u);
+  EXPECT_EQ(stats.points, 10u * 16 * 3);
+  EXPECT_EQ(stats.decoded.at("/ouster/lidar_packets"), 40u);
+  EXPECT_EQ(stats.SkippedTotal(), 0u);
+  for (size_t i = 0; i < sink.scans.size(); ++i) {
+    const fusion::LidarScan& scan = sink.scans[i];
+    EXPECT_NEAR(scan.stamp_s, T(0.1 * i), 1e-6) << i;
+    ASSERT_EQ(scan.points.size(), 48u);
+    // Column 0, beam 1 (level) looks along +x; beam 3 is 20 deg down.
+    EXPECT_NEAR(scan.points[0].x(), 2.0f, 1e-4);
+    EXPECT_NEAR(scan.points[0].z(), 0.0f, 1e-4);
+    EXPECT_NEAR(scan.points[2].z(), -2.0 * std::sin(20 * M_PI / 180), 1e-4);
+    EXPECT_NEAR(scan.time_offset_s.back(), 0.1 * 15 / 16, 1e-6);
+  }
+  // Scans interleave with the frames and poses as point clouds do.
+  const auto first_frame = std::find(sink.calls.begin(), sink.calls.end(), "frame");
+  const auto last_scan = std::find(sink.calls.rbegin(), sink.calls.rend(), "scan").base() - 1;
+  EXPECT_LT(first_frame, last_scan);
+}
+
+TEST(FrameSourceTest, APacketThatDoesNotDecodeIsSkipped) {
+  const std::string path = PacketBag(kSmallOusterMetadata, 5).Write();
+  RecordingSink sink;
+  StreamStats stats;
+  ASSERT_TRUE(Stream({path}, sink, stats).ok());
+  ASSERT_EQ(sink.scans.size(), 10u);
+  EXPECT_EQ(sink.scans[1].points.size(), 36u);  // frame 1 lost one packet's 4 columns
+  EXPECT_EQ(stats.skipped.at("corrupt message"), 1u);
+  EXPECT_THAT(stats.warnings,
+              Contains(AllOf(HasSubstr("/ouster/lidar_packets at"), HasSubstr("100 bytes"))));
+}
+
+TEST(FrameSourceTest, OusterMetadataThatDoesNotReadNamesTheTopic) {
+  const std::string path = PacketBag(R"({"lidar_mode": "16x10"})").Write();
   RecordingSink sink;
   StreamStats stats;
   const absl::Status status = Stream({path}, sink, stats);
-  EXPECT_TRUE(absl::IsFailedPrecondition(status)) << status;
-  EXPECT_THAT(status.message(),
-              AllOf(HasSubstr("raw Ouster packets"), HasSubstr("/ouster/lidar_packets"),
-                    HasSubstr("sensor_msgs/PointCloud2")));
+  EXPECT_TRUE(absl::IsInvalidArgument(status)) << status;
+  EXPECT_THAT(status.message(), AllOf(HasSubstr("/ouster/metadata"), HasSubstr("data_format")));
+  EXPECT_TRUE(sink.calls.empty());
 }
 
 // The connection header rosbag record writes for a publisher of M.
