@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -144,6 +145,55 @@ TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
     EXPECT_GE(s["matching"]["matched"].get<int>(), count["estimated"].get<int>() * 8 / 10);
     EXPECT_EQ(s["estimated_without_tree"].get<int>(), 0);
   }
+}
+
+// The public dataset's raw bags hold Ouster packets, not point clouds: the same simulated session
+// recorded both ways gives the same scans and the same fruits (the packets round ranges to 1 mm,
+// so positions agree to millimetres, not bits).
+TEST_F(SimulatorBagTest, RawOusterPacketBagsGiveTheFruitsOfPointCloudBags) {
+  const std::string points = SimulateTiny("1", {}, "sim_points");
+  const std::string packets = SimulateTiny("1", {"lidar_packets=1"}, "sim_packets");
+  ASSERT_FALSE(points.empty());
+  ASSERT_FALSE(packets.empty());
+  const json truth = ReadJson(points + "/ground_truth.json");
+  const json& session = truth["sessions"][0];
+  const json from_points = UploadSession(points, session, "points");
+  const json from_packets = UploadSession(packets, session, "packets");
+  ASSERT_TRUE(from_points.contains("stream")) << from_points.dump();
+  ASSERT_TRUE(from_packets.contains("stream")) << from_packets.dump();
+  EXPECT_EQ(from_packets["stream"]["scans"], from_points["stream"]["scans"]);
+  EXPECT_EQ(from_packets["stream"]["points"], from_points["stream"]["points"]);
+  EXPECT_TRUE(from_packets["stream"]["skipped"].empty()) << from_packets["stream"].dump();
+  EXPECT_LT(from_packets["stream"]["message_bytes"].get<double>(),
+            from_points["stream"]["message_bytes"].get<double>() / 2);
+  const int a = from_points["fruit_count"], b = from_packets["fruit_count"];
+  EXPECT_GT(a, 0);
+  EXPECT_LE(std::abs(a - b), 1) << a << " fruits from points, " << b << " from packets";
+
+  // Fruit by fruit: the nearest fruit of the other export lies within 2 cm for 9 in 10 (81 of
+  // 84 here: the millimetre differences move the pose correction and a few tracks).
+  const auto fruits_of = [&](const std::string& orchard) {
+    const std::string out = ScratchFile(orchard + "_export.json");
+    const CliResult exported =
+        RunCliAgainst(*server_, {"export", "--orchard", orchard, "--format", "json", "--out", out});
+    EXPECT_EQ(exported.exit_code, 0) << Describe(exported);
+    return ReadJson(out)["sessions"][0]["fruits"];
+  };
+  const json pf = fruits_of("points"), kf = fruits_of("packets");
+  int close = 0;
+  for (const json& f : kf) {
+    double best = 1e9;
+    for (const json& g : pf) {
+      double d2 = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double d = f["position"][i].get<double>() - g["position"][i].get<double>();
+        d2 += d * d;
+      }
+      best = std::min(best, std::sqrt(d2));
+    }
+    close += best < 0.02;
+  }
+  EXPECT_GE(close, static_cast<int>(kf.size()) * 9 / 10) << close << " of " << kf.size();
 }
 
 // A layout imported as lat/lon is placed by the session's GPS fixes and aligned to its trunks:

@@ -23,9 +23,10 @@ add_library(orchard_sim
   simulator.cc
   trajectory.cc)
 target_include_directories(orchard_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(orchard_sim PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(orchard_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(orchard_sim
-  PUBLIC orchard_geometry Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+  PUBLIC orchard_geometry orchard_fusion Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
          opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE Rosbag::storage TBB::tbb)
 orchard_warnings(orchard_sim)

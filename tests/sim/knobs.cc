@@ -62,6 +62,9 @@ const std::vector<KnobInfo>& KnobTable() {
       KNOB(lidar_dropout, "fraction", "LiDAR returns randomly lost"),
       KNOB(lidar_min_range_m, "m", "LiDAR blind range"),
       KNOB(lidar_max_range_m, "m", "LiDAR maximum range"),
+      KNOB(lidar_packets, "0/1",
+           "raw Ouster packets (ouster_ros/PacketMsg, RNG19_RFL8_SIG16_NIR16) on "
+           "/ouster/lidar_packets instead of /ouster/points"),
       KNOB(imu_rate_hz, "Hz", "IMU rate"),
       KNOB(imu_gyro_noise_rps, "rad/s", "gyro white noise sigma per sample"),
       KNOB(imu_accel_noise_mps2, "m/s^2", "accelerometer white noise sigma per sample"),

@@ -63,6 +63,7 @@ struct SimKnobs {
   double lidar_dropout = 0.01;
   double lidar_min_range_m = 0.3;
   double lidar_max_range_m = 50;
+  double lidar_packets = 0;  // 1: raw Ouster packets instead of point clouds
   // IMU.
   double imu_rate_hz = 100;
   double imu_gyro_noise_rps = 0.003;

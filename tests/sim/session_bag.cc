@@ -15,6 +15,8 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "server/bag/ouster_messages.h"
+#include "tests/sim/ouster_packet_encoder.h"
 
 namespace orchard::sim {
 namespace {
@@ -111,6 +113,23 @@ void SessionBag::WriteScan(double time, const LidarScan& scan) {
   cloud.data.resize(scan.points.size() * sizeof(OusterPoint));
   std::memcpy(cloud.data.data(), scan.points.data(), cloud.data.size());
   bag_->write("/ouster/points", Stamp(time), cloud);
+}
+
+void SessionBag::WritePackets(double time, double period_s, int frame_id, const LidarScan& scan,
+                              const fusion::OusterSensorInfo& sensor) {
+  const int columns = scan.columns, per_packet = sensor.columns_per_packet;
+  const uint64_t t0_ns = static_cast<uint64_t>(std::llround(time * 1e9));
+  const uint64_t column_ns = static_cast<uint64_t>(std::llround(period_s * 1e9 / columns));
+  const auto range = [&](int column, int row) {
+    return scan.points[static_cast<size_t>(row) * columns + column].range;
+  };
+  for (int first = 0; first < columns; first += per_packet) {
+    ouster_ros::PacketMsg packet;
+    packet.buf =
+        fusion::testing::EncodePacket(sensor, frame_id & 0xffff, first, range, t0_ns, column_ns);
+    const double received = time + period_s * (first + per_packet - 1) / columns;
+    bag_->write("/ouster/lidar_packets", Stamp(received), packet);
+  }
 }
 
 void SessionBag::WriteImu(double time, const ImuSample& sample) {

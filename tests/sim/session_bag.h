@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "fusion/ouster_packets.h"
 #include "geometry/camera_model.h"
 #include "geometry/pose.h"
 #include "gps_model.h"
@@ -36,6 +37,10 @@ class SessionBag {
 
   void WriteStaticTransforms(double time, const std::vector<StaticTransform>& transforms);
   void WriteScan(double time, const LidarScan& scan);
+  // The scan as the sensor sends it: one ouster_ros/PacketMsg per 16 columns on
+  // /ouster/lidar_packets, recorded when its last column is measured (`time` is column 0's).
+  void WritePackets(double time, double period_s, int frame_id, const LidarScan& scan,
+                    const fusion::OusterSensorInfo& sensor);
   void WriteImu(double time, const ImuSample& sample);
   void WriteImage(double time, const cv::Mat& rgb, bool bayer);
   void WriteCameraInfo(double time, const geometry::CameraModel& camera);

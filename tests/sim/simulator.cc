@@ -78,9 +78,14 @@ std::string SensorMetadataJson(int columns, double rate_hz) {
   for (int i = 0; i < 128; ++i) json += (i ? ", " : "") + absl::StrCat(BeamAltitudeDeg(i));
   json += "], \"beam_azimuth_angles\": [";
   for (int i = 0; i < 128; ++i) json += (i ? ", " : "") + absl::StrCat(BeamAzimuthDeg(i));
-  json +=
-      "], \"lidar_origin_to_beam_origin_mm\": 27.67, \"lidar_to_sensor_transform\": "
-      "[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1], \"simulated\": true}";
+  json += absl::StrCat(
+      "], \"lidar_origin_to_beam_origin_mm\": 27.67, \"beam_to_lidar_transform\": "
+      "[1, 0, 0, 27.67, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], \"lidar_to_sensor_transform\": "
+      "[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1], \"data_format\": "
+      "{\"columns_per_frame\": ",
+      columns,
+      ", \"columns_per_packet\": 16, \"pixels_per_column\": 128, \"udp_profile_lidar\": "
+      "\"RNG19_RFL8_SIG16_NIR16\"}, \"simulated\": true}");
   return json;
 }
 
@@ -179,7 +184,10 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
     bag.WriteStaticTransforms(t0, {{"body", "camera", published.body_from_camera},
                                    {"body", "os_sensor", rig.body_from_lidar},
                                    {"os_sensor", "os_imu", geometry::Pose::Identity()}});
-    bag.WriteMetadata(t0, SensorMetadataJson(beams.columns, knobs.lidar_rate_hz));
+    const std::string metadata = SensorMetadataJson(beams.columns, knobs.lidar_rate_hz);
+    bag.WriteMetadata(t0, metadata);
+    absl::StatusOr<fusion::OusterSensorInfo> sensor = fusion::ParseOusterMetadata(metadata);
+    if (!sensor.ok()) return sensor.status();
 
     std::vector<std::tuple<double, Event, int>> events;
     const double scan_period = 1.0 / knobs.lidar_rate_hz;
@@ -224,7 +232,11 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
           break;
         case Event::kScan: {
           SimulateScan(caster, beams, trajectory, rig.body_from_lidar, t, knobs, key, scan);
-          bag.WriteScan(stamp, scan);
+          if (knobs.lidar_packets > 0) {
+            bag.WritePackets(stamp, scan_period, i, scan, *sensor);
+          } else {
+            bag.WriteScan(stamp, scan);
+          }
           ++summary.scans;
           const double end = t + scan_period;
           const Trajectory::Kinematics k = trajectory.KinematicsAt(end);

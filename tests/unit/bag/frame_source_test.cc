@@ -31,7 +31,7 @@
 #include "gtest/gtest.h"
 #include "server/bag/ouster_messages.h"
 #include "tests/unit/bag/test_bag_writer.h"
-#include "tests/unit/fusion/ouster_packet_encoder.h"
+#include "tests/sim/ouster_packet_encoder.h"
 
 namespace orchard::bag {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "ouster_packet_encoder.h"
+#include "tests/sim/ouster_packet_encoder.h"
 
 namespace orchard::fusion {
 namespace {

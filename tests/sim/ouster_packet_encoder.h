@@ -1,7 +1,8 @@
 #pragma once
 
-// Test helper: lidar packets laid out as the Ouster firmware 2.x manual gives them, for the
-// decoder's tests (the reverse of fusion/ouster_packets.cc, written from the manual's tables).
+// Test and simulator helper: lidar packets laid out as the Ouster firmware 2.x manual gives them,
+// for the decoder's tests (the reverse of fusion/ouster_packets.cc, written from the manual's
+// tables).
 
 #include <cstdint>
 #include <functional>
