@@ -1,5 +1,6 @@
 #include "fusion/ouster_packets.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -186,49 +187,65 @@ absl::StatusOr<OusterSensorInfo> ParseOusterMetadata(std::string_view json) {
   return info;
 }
 
-absl::StatusOr<OusterPacket> DecodeOusterPacket(const OusterSensorInfo& info, const uint8_t* data,
-                                                size_t size) {
+namespace {
+
+uint32_t RangeOf(OusterProfile profile, const uint8_t* pixel) {
+  switch (profile) {
+    case OusterProfile::kLegacy:
+      return static_cast<uint32_t>(Read(pixel, 4) & 0xfffffu);
+    case OusterProfile::kSingleReturn:
+      return static_cast<uint32_t>(Read(pixel, 4) & 0x7ffffu);
+    case OusterProfile::kLowData:
+      return static_cast<uint32_t>(Read(pixel, 2) & 0x7fffu) << 3;
+  }
+  return 0;
+}
+
+// Checks the packet's size and measurement ids; fills its frame id and column headers.
+absl::Status ReadHeaders(const OusterSensorInfo& info, const uint8_t* data, size_t size,
+                         int* frame_id, std::vector<OusterColumnHeader>* columns) {
   if (static_cast<int64_t>(size) != info.PacketBytes()) {
     return absl::DataLossError(absl::StrCat("an Ouster lidar packet of ", size, " bytes, expected ",
                                             info.PacketBytes(), " for this sensor's metadata"));
   }
   const bool legacy = info.profile == OusterProfile::kLegacy;
-  OusterPacket packet;
   const uint8_t* column = data + (legacy ? 0 : kPacketHeaderBytes);
-  if (!legacy) packet.frame_id = static_cast<int>(Read(data + 2, 2));
-  const int pixel_bytes = info.BytesPerPixel();
-  const int header = legacy ? 16 : 12;
-  for (int c = 0; c < info.columns_per_packet; ++c, column += info.ColumnBytes()) {
-    OusterColumn out;
+  *frame_id = legacy ? static_cast<int>(Read(column + 10, 2)) : static_cast<int>(Read(data + 2, 2));
+  columns->resize(info.columns_per_packet);
+  for (OusterColumnHeader& out : *columns) {
     out.timestamp_ns = Read(column, 8);
     out.measurement_id = static_cast<int>(Read(column + 8, 2));
-    if (legacy) {
-      if (c == 0) packet.frame_id = static_cast<int>(Read(column + 10, 2));
-      out.valid = Read(column + info.ColumnBytes() - 4, 4) == 0xffffffffu;
-    } else {
-      out.valid = (Read(column + 10, 2) & 1u) != 0;
-    }
+    out.valid = legacy ? Read(column + info.ColumnBytes() - 4, 4) == 0xffffffffu
+                       : (Read(column + 10, 2) & 1u) != 0;
+    out.pixels = column + (legacy ? 16 : 12);
     if (out.measurement_id >= info.columns_per_frame) {
       return absl::InvalidArgumentError(absl::StrCat("an Ouster lidar packet with measurement id ",
                                                      out.measurement_id, " in a frame of ",
                                                      info.columns_per_frame, " columns"));
     }
-    out.range_mm.resize(info.pixels_per_column, 0);
-    if (out.valid) {
-      const uint8_t* pixel = column + header;
-      for (int p = 0; p < info.pixels_per_column; ++p, pixel += pixel_bytes) {
-        switch (info.profile) {
-          case OusterProfile::kLegacy:
-            out.range_mm[p] = static_cast<uint32_t>(Read(pixel, 4) & 0xfffffu);
-            break;
-          case OusterProfile::kSingleReturn:
-            out.range_mm[p] = static_cast<uint32_t>(Read(pixel, 4) & 0x7ffffu);
-            break;
-          case OusterProfile::kLowData:
-            out.range_mm[p] = static_cast<uint32_t>(Read(pixel, 2) & 0x7fffu) << 3;
-            break;
-        }
-      }
+    column += info.ColumnBytes();
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<OusterPacket> DecodeOusterPacket(const OusterSensorInfo& info, const uint8_t* data,
+                                                size_t size) {
+  OusterPacket packet;
+  std::vector<OusterColumnHeader> headers;
+  if (absl::Status read = ReadHeaders(info, data, size, &packet.frame_id, &headers); !read.ok()) {
+    return read;
+  }
+  const int pixel_bytes = info.BytesPerPixel();
+  for (const OusterColumnHeader& h : headers) {
+    OusterColumn out;
+    out.timestamp_ns = h.timestamp_ns;
+    out.measurement_id = h.measurement_id;
+    out.valid = h.valid;
+    out.range_mm.assign(info.pixels_per_column, 0);
+    for (int p = 0; p < info.pixels_per_column && h.valid; ++p) {
+      out.range_mm[p] = RangeOf(info.profile, h.pixels + p * pixel_bytes);
     }
     packet.columns.push_back(std::move(out));
   }
@@ -236,12 +253,15 @@ absl::StatusOr<OusterPacket> DecodeOusterPacket(const OusterSensorInfo& info, co
 }
 
 OusterScanBuilder::OusterScanBuilder(OusterSensorInfo info)
-    : info_(std::move(info)), columns_(info_.columns_per_frame) {
+    : info_(std::move(info)),
+      ranges_mm_(static_cast<size_t>(info_.columns_per_frame) * info_.pixels_per_column, 0),
+      timestamps_ns_(info_.columns_per_frame, 0),
+      seen_(info_.columns_per_frame, 0) {
   const int w = info_.columns_per_frame, h = info_.pixels_per_column;
   const Eigen::Matrix3d rotation = info_.lidar_to_sensor_mm.topLeftCorner<3, 3>();
   const Eigen::Vector3d translation = info_.lidar_to_sensor_mm.topRightCorner<3, 1>();
-  direction_.resize(static_cast<size_t>(w) * h);
-  offset_mm_.resize(direction_.size());
+  direction_m_.resize(static_cast<size_t>(w) * h);
+  offset_m_.resize(direction_m_.size());
   for (int m = 0; m < w; ++m) {
     const double encoder = 2.0 * M_PI * (1.0 - static_cast<double>(m) / w);
     for (int p = 0; p < h; ++p) {
@@ -254,31 +274,37 @@ OusterScanBuilder::OusterScanBuilder(OusterSensorInfo info)
           info_.beam_offset_x_mm * std::sin(encoder) - info_.beam_origin_mm * d.y(),
           info_.beam_offset_z_mm - info_.beam_origin_mm * d.z());
       const size_t i = static_cast<size_t>(m) * h + p;
-      direction_[i] = rotation * d;
-      offset_mm_[i] = rotation * o + translation;
+      // A range in mm times the direction is a point in mm: both scaled to metres.
+      direction_m_[i] = (rotation * d).cast<float>();
+      offset_m_[i] = (1e-3 * (rotation * o + translation)).cast<float>();
     }
   }
 }
 
 absl::StatusOr<std::optional<LidarScan>> OusterScanBuilder::Add(const uint8_t* data, size_t size,
                                                                 double stamp_s) {
-  absl::StatusOr<OusterPacket> packet = DecodeOusterPacket(info_, data, size);
-  if (!packet.ok()) return packet.status();
+  int frame_id = 0;
+  if (absl::Status read = ReadHeaders(info_, data, size, &frame_id, &headers_); !read.ok()) {
+    return read;
+  }
   std::optional<LidarScan> done;
-  if (frame_id_ && *frame_id_ != packet->frame_id) done = Flush();
+  if (frame_id_ && *frame_id_ != frame_id) done = Flush();
   if (!frame_id_) {
-    frame_id_ = packet->frame_id;
-    const OusterColumn& first = packet->columns.front();
-    const OusterColumn& last = packet->columns.back();
-    const double span_s = last.timestamp_ns >= first.timestamp_ns
-                              ? 1e-9 * (last.timestamp_ns - first.timestamp_ns)
-                              : 0.0;
+    frame_id_ = frame_id;
+    const uint64_t first = headers_.front().timestamp_ns, last = headers_.back().timestamp_ns;
+    const double span_s = last >= first ? 1e-9 * static_cast<double>(last - first) : 0.0;
     frame_stamp_s_ = stamp_s - (span_s < 0.05 ? span_s : 0.0);
   }
-  for (OusterColumn& c : packet->columns) {
-    std::optional<Column>& slot = columns_[c.measurement_id];
-    if (slot) ++duplicate_columns_;
-    slot = Column{c.timestamp_ns, std::move(c.range_mm)};
+  const int h = info_.pixels_per_column, pixel_bytes = info_.BytesPerPixel();
+  for (const OusterColumnHeader& c : headers_) {
+    const int m = c.measurement_id;
+    if (seen_[m]) ++duplicate_columns_;
+    seen_[m] = 1;
+    timestamps_ns_[m] = c.timestamp_ns;
+    uint32_t* out = ranges_mm_.data() + static_cast<size_t>(m) * h;
+    for (int p = 0; p < h; ++p) {
+      out[p] = c.valid ? RangeOf(info_.profile, c.pixels + p * pixel_bytes) : 0;
+    }
   }
   return done;
 }
@@ -287,7 +313,7 @@ std::optional<LidarScan> OusterScanBuilder::Flush() {
   if (!frame_id_) return std::nullopt;
   LidarScan scan = Build();
   frame_id_.reset();
-  for (std::optional<Column>& c : columns_) c.reset();
+  std::fill(seen_.begin(), seen_.end(), 0);
   return scan;
 }
 
@@ -301,9 +327,10 @@ LidarScan OusterScanBuilder::Build() {
   int first_m = 0;
   bool clock_usable = true;
   uint64_t previous = 0;
+  size_t returns = 0;
   for (int m = 0; m < w; ++m) {
-    if (!columns_[m]) continue;
-    const uint64_t t = columns_[m]->timestamp_ns;
+    if (!seen_[m]) continue;
+    const uint64_t t = timestamps_ns_[m];
     if (!first_ns) {
       first_ns = t;
       first_m = m;
@@ -311,21 +338,26 @@ LidarScan OusterScanBuilder::Build() {
       clock_usable = false;
     }
     previous = t;
+    const uint32_t* r = ranges_mm_.data() + static_cast<size_t>(m) * h;
+    for (int p = 0; p < h; ++p) returns += r[p] != 0;
   }
   const double period_s = 1.0 / FrameRate(info_.lidar_mode);
-  if (first_ns && 1e-9 * (previous - *first_ns) > 2.0 * period_s) clock_usable = false;
+  if (first_ns && 1e-9 * static_cast<double>(previous - *first_ns) > 2.0 * period_s) {
+    clock_usable = false;
+  }
+  scan.points.reserve(returns);
+  scan.time_offset_s.reserve(returns);
   for (int m = 0; m < w; ++m) {
-    if (!columns_[m]) continue;
-    const Column& column = *columns_[m];
-    const float t = static_cast<float>(
-        clock_usable ? 1e-9 * static_cast<double>(column.timestamp_ns - *first_ns)
-                     : period_s * (m - first_m) / w);
+    if (!seen_[m]) continue;
+    const float t =
+        static_cast<float>(clock_usable ? 1e-9 * static_cast<double>(timestamps_ns_[m] - *first_ns)
+                                        : period_s * (m - first_m) / w);
+    const size_t row0 = static_cast<size_t>(m) * h;
     for (int p = 0; p < h; ++p) {
-      const uint32_t r = column.range_mm[p];
+      const uint32_t r = ranges_mm_[row0 + p];
       if (r == 0) continue;
-      const size_t i = static_cast<size_t>(m) * h + p;
-      const Eigen::Vector3d point_mm = static_cast<double>(r) * direction_[i] + offset_mm_[i];
-      scan.points.push_back((1e-3 * point_mm).cast<float>());
+      scan.points.push_back(static_cast<float>(r) * 1e-3f * direction_m_[row0 + p] +
+                            offset_m_[row0 + p]);
       scan.time_offset_s.push_back(t);
     }
   }

@@ -76,6 +76,14 @@ struct OusterPacket {
 absl::StatusOr<OusterPacket> DecodeOusterPacket(const OusterSensorInfo& info, const uint8_t* data,
                                                 size_t size);
 
+// A column's header in a packet, and where its pixels begin.
+struct OusterColumnHeader {
+  uint64_t timestamp_ns = 0;
+  int measurement_id = 0;
+  bool valid = false;
+  const uint8_t* pixels = nullptr;
+};
+
 // Gathers the packets of one frame (one rotation) and turns them into a scan. Points are in the
 // sensor frame, in metres, with their column's time after the frame's first column; pixels
 // without a return are dropped.
@@ -96,19 +104,17 @@ class OusterScanBuilder {
   uint64_t duplicate_columns() const { return duplicate_columns_; }
 
  private:
-  struct Column {
-    uint64_t timestamp_ns = 0;
-    std::vector<uint32_t> range_mm;
-  };
-
   LidarScan Build();
 
   OusterSensorInfo info_;
-  std::vector<Eigen::Vector3d> direction_;  // per (column, row): the LUT, sensor frame, unit
-  std::vector<Eigen::Vector3d> offset_mm_;  // per (column, row)
+  std::vector<Eigen::Vector3f> direction_m_;  // per (column, row), sensor frame
+  std::vector<Eigen::Vector3f> offset_m_;     // per (column, row), sensor frame, metres
   std::optional<int> frame_id_;
   double frame_stamp_s_ = 0.0;
-  std::vector<std::optional<Column>> columns_;
+  std::vector<uint32_t> ranges_mm_;  // the frame being gathered, per (column, row)
+  std::vector<uint64_t> timestamps_ns_;
+  std::vector<uint8_t> seen_;
+  std::vector<OusterColumnHeader> headers_;  // scratch
   uint64_t duplicate_columns_ = 0;
 };
 

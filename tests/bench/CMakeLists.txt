@@ -22,7 +22,7 @@ endif()
 if(TARGET orchard_bag)
   add_executable(frame_source_bench frame_source_bench.cc)
   # Rosbag::storage: --decode-scan builds a sensor_msgs/PointCloud2 itself.
-  target_link_libraries(frame_source_bench PRIVATE orchard_bag Rosbag::storage)
+  target_link_libraries(frame_source_bench PRIVATE orchard_bag orchard_fusion Rosbag::storage)
   orchard_warnings(frame_source_bench)
 endif()
 

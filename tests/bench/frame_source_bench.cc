@@ -6,6 +6,7 @@
 //
 //   frame_source_bench [--require-masks] [--readers N] BAG [BAG...]
 //   frame_source_bench --decode-scan COLUMNS   # PointCloud2 decode alone, 128 x COLUMNS
+//   frame_source_bench --decode-packets COLUMNS  # the same scan as raw Ouster packets
 
 #include <chrono>
 #include <cstdio>
@@ -16,8 +17,10 @@
 #include <utility>
 #include <vector>
 
+#include "fusion/ouster_packets.h"
 #include "server/bag/frame_source.h"
 #include "server/bag/point_cloud_decoder.h"
+#include "tests/sim/ouster_packet_encoder.h"
 
 namespace {
 
@@ -81,6 +84,55 @@ int DecodeScanBench(int columns) {
   return 0;
 }
 
+// One rotation of a 128-beam sensor in RNG19_RFL8_SIG16_NIR16 packets of 16 columns (10 % no
+// returns), through OusterScanBuilder repeatedly; prints the time per scan.
+int DecodePacketsBench(int columns) {
+  orchard::fusion::OusterSensorInfo info;
+  info.lidar_mode = std::to_string(columns) + "x10";
+  info.profile = orchard::fusion::OusterProfile::kSingleReturn;
+  info.columns_per_frame = columns;
+  info.pixels_per_column = 128;
+  for (int i = 0; i < 128; ++i) {
+    info.beam_altitude_deg.push_back(45.0 - 90.0 * i / 127);
+    info.beam_azimuth_deg.push_back(i % 4 == 0 ? 10.0 : -3.0);
+  }
+  info.beam_origin_mm = info.beam_offset_x_mm = 27.67;
+  if (absl::Status valid = info.Validate(); !valid.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(valid.message()).c_str());
+    return 1;
+  }
+  std::vector<std::vector<uint8_t>> packets[2];
+  for (int frame = 0; frame < 2; ++frame) {
+    for (int first = 0; first < columns; first += info.columns_per_packet) {
+      packets[frame].push_back(orchard::fusion::testing::EncodePacket(
+          info, frame, first,
+          [&](int c, int r) { return (c * 128 + r) % 10 == 3 ? 0u : 1000u + 7u * r; }, 0, 48828));
+    }
+  }
+  orchard::fusion::OusterScanBuilder builder(info);
+  constexpr int kRepeats = 200;
+  size_t points = 0, bytes = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < kRepeats; ++i) {
+    for (const std::vector<uint8_t>& p : packets[i % 2]) {
+      absl::StatusOr<std::optional<orchard::fusion::LidarScan>> done =
+          builder.Add(p.data(), p.size(), 0.1 * i);
+      if (!done.ok()) {
+        std::fprintf(stderr, "error: %s\n", std::string(done.status().message()).c_str());
+        return 1;
+      }
+      if (*done) points += (*done)->points.size();
+      bytes += p.size();
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("Ouster packets 128 x %d (%.1f MB): %.3f ms per scan, %.0f scans/s, %.1f Mpoints/s\n",
+              columns, 1e-6 * static_cast<double>(bytes) / kRepeats, 1e3 * seconds / kRepeats,
+              kRepeats / seconds, 1e-6 * static_cast<double>(points) / seconds);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,6 +141,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--decode-scan") == 0 && i + 1 < argc) {
       return DecodeScanBench(std::atoi(argv[i + 1]));
+    }
+    if (std::strcmp(argv[i], "--decode-packets") == 0 && i + 1 < argc) {
+      return DecodePacketsBench(std::atoi(argv[i + 1]));
     }
     if (std::strcmp(argv[i], "--require-masks") == 0) {
       options.require_masks = true;
