@@ -174,6 +174,12 @@ class SessionStreamer {
           return sent;
         }
       }
+      if (stats_.scans == 0 && packets_failed_ > 0) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "none of the ", packets_failed_, " lidar packets decodes with the Ouster metadata on ",
+            topics_.lidar_metadata,
+            " (metadata of another sensor or lidar mode?); the first: ", first_packet_error_));
+      }
     }
     pairer_.Finish();
     finishing_ = true;
@@ -352,6 +358,8 @@ class SessionStreamer {
     absl::StatusOr<std::optional<fusion::LidarScan>> done =
         ouster_->Add((*packet)->buf.data(), (*packet)->buf.size(), stamp);
     if (!done.ok()) {
+      if (packets_failed_++ == 0)
+        first_packet_error_ = At(topic, stamp) + ": " + std::string(done.status().message());
       Skip("corrupt message", topic, stamp, std::string(done.status().message()));
       return absl::OkStatus();
     }
@@ -600,6 +608,8 @@ class SessionStreamer {
   std::map<std::string, int> warnings_by_kind_;
   std::optional<geometry::CameraModel> camera_;
   std::optional<fusion::OusterScanBuilder> ouster_;
+  uint64_t packets_failed_ = 0;
+  std::string first_packet_error_;
   double now_s_ = -INFINITY;
   int64_t next_index_ = 0;
   bool finishing_ = false;

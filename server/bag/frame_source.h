@@ -152,14 +152,16 @@ class SensorSink {
 //  - FailedPrecondition: a required stream is missing (images, LiDAR points
 //    or Ouster packets with their metadata, odometry, masks when
 //    require_masks).
-// Raw Ouster packets (ouster_ros/PacketMsg) become one scan per frame id in
-// the sensor frame (fusion/ouster_packets.h), dated by the bag time of the
-// frame's first packet; bad metadata is InvalidArgument naming the topic, a
-// packet that does not decode is skipped as "corrupt message".
 //  - NotFound / DataLoss / InvalidArgument from opening or reading a bag
 //    (bag_error.h), naming the file.
 // A damaged payload in one message (e.g. an image shorter than step * height,
 // an undecodable JPEG) is skipped as "corrupt message" with a warning.
+// Raw Ouster packets (ouster_ros/PacketMsg) become one scan per frame id in
+// the sensor frame (fusion/ouster_packets.h), dated by the bag time of the
+// frame's first packet; bad metadata is InvalidArgument naming the topic, a
+// packet that does not decode is skipped as "corrupt message", and when none
+// of them does (metadata of another sensor), the stream fails with
+// FailedPrecondition naming the metadata topic and the first packet's error.
 absl::Status StreamSession(const std::vector<std::string>& bag_paths, const SensorProfile& profile,
                            const StreamOptions& options, SensorSink& sink, StreamStats* stats);
 

@@ -30,8 +30,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/bag/ouster_messages.h"
-#include "tests/unit/bag/test_bag_writer.h"
 #include "tests/sim/ouster_packet_encoder.h"
+#include "tests/unit/bag/test_bag_writer.h"
 
 namespace orchard::bag {
 namespace {
@@ -545,6 +545,24 @@ TEST(FrameSourceTest, APacketThatDoesNotDecodeIsSkipped) {
   EXPECT_EQ(stats.skipped.at("corrupt message"), 1u);
   EXPECT_THAT(stats.warnings,
               Contains(AllOf(HasSubstr("/ouster/lidar_packets at"), HasSubstr("100 bytes"))));
+}
+
+TEST(FrameSourceTest, PacketsOfAnotherSensorThanTheMetadataAreAnError) {
+  std::string eight_beams = kSmallOusterMetadata;
+  const std::string four = "\"pixels_per_column\": 4";
+  eight_beams.replace(eight_beams.find(four), four.size(), "\"pixels_per_column\": 8");
+  const std::string angles = "[10, 0, -10, -20], \"beam_azimuth_angles\": [0, 0, 0, 0]";
+  eight_beams.replace(eight_beams.find(angles), angles.size(),
+                      "[10, 0, -10, -20, 1, 2, 3, 4], \"beam_azimuth_angles\": [0, 0, 0, 0, 0, 0, "
+                      "0, 0]");
+  const std::string path = PacketBag(eight_beams).Write();
+  RecordingSink sink;
+  StreamStats stats;
+  const absl::Status status = Stream({path}, sink, stats);
+  EXPECT_TRUE(absl::IsFailedPrecondition(status)) << status;
+  EXPECT_THAT(status.message(), AllOf(HasSubstr("none of the 40 lidar packets"),
+                                      HasSubstr("/ouster/metadata"), HasSubstr("expected")));
+  EXPECT_TRUE(sink.scans.empty());
 }
 
 TEST(FrameSourceTest, OusterMetadataThatDoesNotReadNamesTheTopic) {
