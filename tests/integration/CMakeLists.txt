@@ -27,7 +27,7 @@ target_compile_definitions(integration_test PRIVATE
   ORCHARD_SIM_PATH="$<TARGET_FILE:orchard-sim>"
   PYTHON_CLIENT_PATH="${PROJECT_SOURCE_DIR}/client/python/orchard_client.py")
 target_link_libraries(integration_test PRIVATE
-  orchard_proto grpc_health_proto orchard_sha256 orchard_geometry
+  orchard_proto grpc_health_proto orchard_sha256 orchard_geometry orchard_fusion
   gRPC::grpc++ protobuf::libprotobuf SQLite::SQLite3 PkgConfig::HTTPLIB
   nlohmann_json::nlohmann_json Rosbag::storage absl::status absl::statusor
   GTest::gtest GTest::gmock GTest::gtest_main Threads::Threads)

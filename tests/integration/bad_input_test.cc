@@ -123,5 +123,25 @@ TEST_F(BadInputTest, UnsupportedImageEncodingFailsNamingTopicAndEncoding) {
   ExpectStillHealthy();
 }
 
+// The public dataset's raw bags carry Ouster packets: such a bag is processed, and one whose
+// metadata does not parse fails naming the metadata topic, with nothing stored.
+TEST_F(BadInputTest, OusterPacketBagsAreProcessedAndBadMetadataIsNamed) {
+  TestBagOptions o;
+  o.ouster_metadata = kTestOusterMetadata;
+  const v1::Job good = UploadAndWait("packets", MakeBag("packets.bag", o));
+  EXPECT_EQ(good.state(), v1::JOB_STATE_SUCCEEDED) << good.error().message();
+
+  o.ouster_metadata = "{\"lidar_mode\": \"16x10\", \"beam_altitude_angles\": [1, 2]";
+  const v1::Job job = UploadAndWait("bad-metadata", MakeBag("bad-metadata.bag", o));
+  EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
+  EXPECT_TRUE(Mentions(job.error().message(), "/ouster/metadata")) << job.error().message();
+  EXPECT_TRUE(Mentions(job.error().message(), "not a JSON object")) << job.error().message();
+  v1::Session session;
+  ASSERT_TRUE(api_->GetSession(job.session(), &session).ok());
+  EXPECT_EQ(session.state(), v1::SESSION_STATE_FAILED);
+  EXPECT_EQ(session.fruit_count(), 0);
+  ExpectStillHealthy();
+}
+
 }  // namespace
 }  // namespace orchard::integration

@@ -6,12 +6,17 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/PointField.h>
+#include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
+
+#include "fusion/ouster_packets.h"
+#include "server/bag/ouster_messages.h"
+#include "tests/sim/ouster_packet_encoder.h"
 
 namespace orchard::integration {
 namespace {
@@ -119,6 +124,14 @@ nav_msgs::Odometry MakeOdometry(const ros::Time& stamp, double t) {
 
 }  // namespace
 
+const char kTestOusterMetadata[] = R"({
+  "lidar_mode": "16x10",
+  "data_format": {"columns_per_frame": 16, "columns_per_packet": 4, "pixels_per_column": 4,
+                  "udp_profile_lidar": "RNG15_RFL8_NIR8"},
+  "beam_altitude_angles": [10, 0, -10, -20], "beam_azimuth_angles": [0, 0, 0, 0],
+  "lidar_origin_to_beam_origin_mm": 0,
+  "lidar_to_sensor_transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})";
+
 int64_t WriteTestBag(const std::string& path, const TestBagOptions& o) {
   Lcg rng(o.seed);
   const ros::Time start(1718180000, 0);  // 2024-06-12.
@@ -148,8 +161,29 @@ int64_t WriteTestBag(const std::string& path, const TestBagOptions& o) {
       bag.write("/spinnaker/camera_info", s, MakeCameraInfo(o, s));
       bag.write("/spinnaker/image_raw", s, MakeImage(o, s, rng));
     });
-    each(o.lidar_hz,
-         [&](const ros::Time& s, double) { bag.write("/ouster/points", s, MakeScan(o, s, rng)); });
+    if (o.ouster_metadata.empty()) {
+      each(o.lidar_hz, [&](const ros::Time& s, double) {
+        bag.write("/ouster/points", s, MakeScan(o, s, rng));
+      });
+    } else {
+      std_msgs::String metadata;
+      metadata.data = o.ouster_metadata;
+      bag.write("/ouster/metadata", start, metadata);
+      const absl::StatusOr<fusion::OusterSensorInfo> sensor =
+          fusion::ParseOusterMetadata(kTestOusterMetadata);
+      if (!sensor.ok()) throw std::runtime_error(std::string(sensor.status().message()));
+      int frame = 0;
+      each(o.lidar_hz, [&](const ros::Time& s, double) {
+        for (int first = 0; first < 16; first += 4) {
+          ouster_ros::PacketMsg packet;
+          packet.buf = fusion::testing::EncodePacket(
+              *sensor, frame, first, [&](int, int) { return 1000u + 8u * (rng.Next() % 500); },
+              static_cast<uint64_t>(s.toNSec()), 6'250'000);
+          bag.write("/ouster/lidar_packets", s + ros::Duration(0.00625 * (first + 3)), packet);
+        }
+        ++frame;
+      });
+    }
     bag.close();
   }
   return static_cast<int64_t>(std::filesystem::file_size(path));

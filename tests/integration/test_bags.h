@@ -22,7 +22,14 @@ struct TestBagOptions {
   bool odometry = true;
   bool tf_static = true;  // body -> camera and body -> os_sensor (the rig's extrinsic)
   std::string image_encoding = "rgb8";
+  // Non-empty: the LiDAR as raw Ouster packets (ouster_ros/PacketMsg on /ouster/lidar_packets)
+  // with this text on /ouster/metadata, instead of /ouster/points. The packets are those of
+  // kTestOusterMetadata's sensor.
+  std::string ouster_metadata;
 };
+
+// A 4-beam, 16-column Ouster at 10 Hz (RNG15_RFL8_NIR8, 4 columns a packet).
+extern const char kTestOusterMetadata[];
 
 // The number of topics WriteTestBag writes (with the default options).
 inline constexpr int kTestBagTopics = 5;
