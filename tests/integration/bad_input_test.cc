@@ -29,6 +29,14 @@ class BadInputTest : public ServerTest {
     return job.ok() ? *job : v1::Job();
   }
 
+  // The job's session is failed and holds no fruit.
+  void ExpectSessionFailedEmpty(const v1::Job& job) {
+    v1::Session session;
+    ASSERT_TRUE(api_->GetSession(job.session(), &session).ok());
+    EXPECT_EQ(session.state(), v1::SESSION_STATE_FAILED);
+    EXPECT_EQ(session.fruit_count(), 0);
+  }
+
   // The server still answers health checks and still processes a good bag.
   void ExpectStillHealthy() {
     EXPECT_TRUE(HealthServing());
@@ -106,10 +114,7 @@ TEST_F(BadInputTest, BagWithoutExtrinsicFailsNamingIt) {
   EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
   EXPECT_TRUE(Mentions(job.error().message(), "extrinsic")) << job.error().message();
   EXPECT_TRUE(Mentions(job.error().message(), "tf_static")) << job.error().message();
-  v1::Session session;
-  ASSERT_TRUE(api_->GetSession(job.session(), &session).ok());
-  EXPECT_EQ(session.state(), v1::SESSION_STATE_FAILED);
-  EXPECT_EQ(session.fruit_count(), 0);
+  ExpectSessionFailedEmpty(job);
   ExpectStillHealthy();
 }
 
@@ -136,10 +141,7 @@ TEST_F(BadInputTest, OusterPacketBagsAreProcessedAndBadMetadataIsNamed) {
   EXPECT_EQ(job.state(), v1::JOB_STATE_FAILED);
   EXPECT_TRUE(Mentions(job.error().message(), "/ouster/metadata")) << job.error().message();
   EXPECT_TRUE(Mentions(job.error().message(), "not a JSON object")) << job.error().message();
-  v1::Session session;
-  ASSERT_TRUE(api_->GetSession(job.session(), &session).ok());
-  EXPECT_EQ(session.state(), v1::SESSION_STATE_FAILED);
-  EXPECT_EQ(session.fruit_count(), 0);
+  ExpectSessionFailedEmpty(job);
   ExpectStillHealthy();
 }
 

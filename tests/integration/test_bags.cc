@@ -124,13 +124,7 @@ nav_msgs::Odometry MakeOdometry(const ros::Time& stamp, double t) {
 
 }  // namespace
 
-const char kTestOusterMetadata[] = R"({
-  "lidar_mode": "16x10",
-  "data_format": {"columns_per_frame": 16, "columns_per_packet": 4, "pixels_per_column": 4,
-                  "udp_profile_lidar": "RNG15_RFL8_NIR8"},
-  "beam_altitude_angles": [10, 0, -10, -20], "beam_azimuth_angles": [0, 0, 0, 0],
-  "lidar_origin_to_beam_origin_mm": 0,
-  "lidar_to_sensor_transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})";
+const char* const kTestOusterMetadata = fusion::testing::kSmallSensorMetadata;
 
 int64_t WriteTestBag(const std::string& path, const TestBagOptions& o) {
   Lcg rng(o.seed);

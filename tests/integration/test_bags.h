@@ -29,7 +29,7 @@ struct TestBagOptions {
 };
 
 // A 4-beam, 16-column Ouster at 10 Hz (RNG15_RFL8_NIR8, 4 columns a packet).
-extern const char kTestOusterMetadata[];
+extern const char* const kTestOusterMetadata;
 
 // The number of topics WriteTestBag writes (with the default options).
 inline constexpr int kTestBagTopics = 5;

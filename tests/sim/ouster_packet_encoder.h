@@ -12,6 +12,16 @@
 
 namespace orchard::fusion::testing {
 
+// A 4-beam, 16-column Ouster at 10 Hz in the low-data profile, 4 columns to a packet; beams 10,
+// 0, -10 and -20 deg up, no beam origin offset, the lidar frame as the sensor frame.
+inline constexpr char kSmallSensorMetadata[] = R"({
+  "lidar_mode": "16x10",
+  "data_format": {"columns_per_frame": 16, "columns_per_packet": 4, "pixels_per_column": 4,
+                  "udp_profile_lidar": "RNG15_RFL8_NIR8"},
+  "beam_altitude_angles": [10, 0, -10, -20], "beam_azimuth_angles": [0, 0, 0, 0],
+  "lidar_origin_to_beam_origin_mm": 0,
+  "lidar_to_sensor_transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})";
+
 inline void Put(std::vector<uint8_t>& out, size_t at, uint64_t value, int bytes) {
   for (int i = 0; i < bytes; ++i) out[at + i] = static_cast<uint8_t>(value >> (8 * i));
 }

@@ -475,14 +475,7 @@ TEST(FrameSourceTest, MissingRequiredStreamsNameWhatIsMissing) {
   }
 }
 
-// A 4-beam, 16-column Ouster at 10 Hz in the low-data profile, 4 columns to a packet.
-constexpr char kSmallOusterMetadata[] = R"({
-  "lidar_mode": "16x10",
-  "data_format": {"columns_per_frame": 16, "columns_per_packet": 4, "pixels_per_column": 4,
-                  "udp_profile_lidar": "RNG15_RFL8_NIR8"},
-  "beam_altitude_angles": [10, 0, -10, -20], "beam_azimuth_angles": [0, 0, 0, 0],
-  "lidar_origin_to_beam_origin_mm": 0,
-  "lidar_to_sensor_transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})";
+using fusion::testing::kSmallSensorMetadata;
 
 // The rig's bag with raw packets instead of point clouds: 10 frames a second, each of 4 packets
 // recorded as their last column is measured; every pixel 2 m away but beam 0's, which has none.
@@ -493,7 +486,7 @@ BagBuilder PacketBag(const std::string& metadata, int corrupt_packet = -1) {
   std_msgs::String text;
   text.data = metadata;
   bag.Add("/ouster/metadata", 0.0, text);
-  absl::StatusOr<fusion::OusterSensorInfo> info = fusion::ParseOusterMetadata(kSmallOusterMetadata);
+  absl::StatusOr<fusion::OusterSensorInfo> info = fusion::ParseOusterMetadata(kSmallSensorMetadata);
   const auto range = [](int, int row) { return row == 0 ? 0u : 2000u; };
   int n = 0;
   for (int frame = 0; frame < 10; ++frame) {
@@ -510,7 +503,7 @@ BagBuilder PacketBag(const std::string& metadata, int corrupt_packet = -1) {
 }
 
 TEST(FrameSourceTest, RawOusterPacketsBecomeScans) {
-  const std::string path = PacketBag(kSmallOusterMetadata).Write();
+  const std::string path = PacketBag(kSmallSensorMetadata).Write();
   RecordingSink sink;
   StreamStats stats;
   ASSERT_TRUE(Stream({path}, sink, stats).ok());
@@ -536,7 +529,7 @@ TEST(FrameSourceTest, RawOusterPacketsBecomeScans) {
 }
 
 TEST(FrameSourceTest, APacketThatDoesNotDecodeIsSkipped) {
-  const std::string path = PacketBag(kSmallOusterMetadata, 5).Write();
+  const std::string path = PacketBag(kSmallSensorMetadata, 5).Write();
   RecordingSink sink;
   StreamStats stats;
   ASSERT_TRUE(Stream({path}, sink, stats).ok());
@@ -548,7 +541,7 @@ TEST(FrameSourceTest, APacketThatDoesNotDecodeIsSkipped) {
 }
 
 TEST(FrameSourceTest, PacketsOfAnotherSensorThanTheMetadataAreAnError) {
-  std::string eight_beams = kSmallOusterMetadata;
+  std::string eight_beams = kSmallSensorMetadata;
   const std::string four = "\"pixels_per_column\": 4";
   eight_beams.replace(eight_beams.find(four), four.size(), "\"pixels_per_column\": 8");
   const std::string angles = "[10, 0, -10, -20], \"beam_azimuth_angles\": [0, 0, 0, 0]";
