@@ -100,7 +100,7 @@ class OusterScanBuilder {
   std::optional<LidarScan> Flush();
 
   const OusterSensorInfo& info() const { return info_; }
-  // Columns seen twice in one frame, and packets of frames that went backwards, so far.
+  // Columns seen twice in one frame so far (the later one is kept).
   uint64_t duplicate_columns() const { return duplicate_columns_; }
 
  private:

@@ -354,7 +354,6 @@ class SessionStreamer {
     if (!packet.ok()) return packet.status();
     const std::string& topic = message.getTopic();
     const double stamp = message.getTime().toSec();
-    ++stats_.decoded[topic];
     absl::StatusOr<std::optional<fusion::LidarScan>> done =
         ouster_->Add((*packet)->buf.data(), (*packet)->buf.size(), stamp);
     if (!done.ok()) {
@@ -363,6 +362,7 @@ class SessionStreamer {
       Skip("corrupt message", topic, stamp, std::string(done.status().message()));
       return absl::OkStatus();
     }
+    ++stats_.decoded[topic];
     if (!done->has_value()) return absl::OkStatus();
     return DeliverScan(**std::move(done), topic);
   }

@@ -536,6 +536,7 @@ TEST(FrameSourceTest, APacketThatDoesNotDecodeIsSkipped) {
   ASSERT_EQ(sink.scans.size(), 10u);
   EXPECT_EQ(sink.scans[1].points.size(), 36u);  // frame 1 lost one packet's 4 columns
   EXPECT_EQ(stats.skipped.at("corrupt message"), 1u);
+  EXPECT_EQ(stats.decoded.at("/ouster/lidar_packets"), 39u);
   EXPECT_THAT(stats.warnings,
               Contains(AllOf(HasSubstr("/ouster/lidar_packets at"), HasSubstr("100 bytes"))));
 }
