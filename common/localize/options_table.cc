@@ -175,6 +175,7 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"sizing.max_diameter_m", &o.sizing.max_diameter_m},
       {"sizing.min_points_sphere", &o.sizing.min_points_sphere},
       {"sizing.ransac_threshold_m", &o.sizing.ransac_threshold_m},
+      {"sizing.sphere_algebraic_start", &o.sizing.sphere_algebraic_start},
       {"sizing.max_sphere_sigma_m", &o.sizing.max_sphere_sigma_m},
       {"sizing.mask_percentile", &o.sizing.mask_percentile},
       {"sizing.mask_boundary_noise_px", &o.sizing.mask_boundary_noise_px},

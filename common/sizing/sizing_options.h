@@ -19,6 +19,13 @@ struct SizingOptions {
   double min_inlier_fraction = 0.5;
   double huber_scale_m = 0.01;  // robust loss of the least-squares refinement
   int bootstrap_samples = 40;   // resamples of the inliers for the diameter's sigma
+  // (ours) Start the robust refinement from an algebraic least-squares sphere on all points
+  // instead of RANSAC's best sample: a start that moves continuously with the points. RANSAC
+  // stays the fallback when the algebraic sphere is out of the radius limits. Left off: on
+  // tuning row 404 it gave the same counts and a size MAE of 0.34 against 0.33 cm. Between the
+  // packet and point-cloud bags of that row, the median diameter change of one fruit went
+  // 0.1-1.0 -> 0.0-0.3 mm, but 18 against 22 fruits still moved by more than 5 mm.
+  bool sphere_algebraic_start = false;
   // A fit whose bootstrap diameter sigma exceeds this is not used.
   double max_sphere_sigma_m = 0.02;
 

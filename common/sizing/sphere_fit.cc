@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace orchard::sizing {
@@ -74,6 +75,32 @@ double RmsResidual(const std::vector<Eigen::Vector3d>& points, const std::vector
   return subset.empty() ? 0.0 : std::sqrt(sum / subset.size());
 }
 
+// The sphere x^2 + y^2 + z^2 + a x + b y + c z + d = 0 closest in the algebraic sense (Kasa),
+// about the points' mean; nullopt when degenerate or outside the radius limits.
+std::optional<Sphere> AlgebraicSphere(const std::vector<Eigen::Vector3d>& points, double min_radius,
+                                      double max_radius) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d q = p - mean;
+    Eigen::Vector4d row;
+    row << q, 1.0;
+    normal += row * row.transpose();
+    rhs -= row * q.squaredNorm();
+  }
+  const Eigen::Vector4d x = normal.ldlt().solve(rhs);
+  if (!x.allFinite()) return std::nullopt;
+  const Eigen::Vector3d center = -0.5 * x.head<3>();
+  const double r2 = center.squaredNorm() - x[3];
+  if (!(r2 > 0.0)) return std::nullopt;
+  const double radius = std::sqrt(r2);
+  if (radius < min_radius || radius > max_radius) return std::nullopt;
+  return Sphere{center + mean, radius};
+}
+
 }  // namespace
 
 SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SizingOptions& options) {
@@ -86,34 +113,57 @@ SphereFit FitSphere(const std::vector<Eigen::Vector3d>& points, const SizingOpti
   const double min_radius = 0.5 * options.min_diameter_m;
   const double max_radius = 0.5 * options.max_diameter_m;
 
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                   static_cast<float>(p.z())));
-  }
-  pcl::SampleConsensusModelSphere<pcl::PointXYZ>::Ptr model(
-      new pcl::SampleConsensusModelSphere<pcl::PointXYZ>(cloud));
-  model->setRadiusLimits(min_radius, max_radius);
-  // "RANSAC found no model" is a result here (reported in SphereFit::failure), not a log line.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
-  ransac.setDistanceThreshold(options.ransac_threshold_m);
-  ransac.setMaxIterations(options.ransac_max_iterations);
-  if (!ransac.computeModel()) {
-    fit.failure = "RANSAC found no sphere";
-    return fit;
-  }
+  Sphere sphere{Eigen::Vector3d::Zero(), 0.0};
   std::vector<int> inliers;
-  ransac.getInliers(inliers);
-  Eigen::VectorXf coefficients;
-  ransac.getModelCoefficients(coefficients);
-  if (coefficients.size() != 4 || inliers.size() < 4) {
-    fit.failure = "RANSAC found no sphere";
-    return fit;
+  std::optional<Sphere> start;
+  if (options.sphere_algebraic_start) {
+    start = AlgebraicSphere(points, min_radius, max_radius);
   }
-  Sphere sphere{coefficients.head<3>().cast<double>(), static_cast<double>(coefficients[3])};
-  sphere = RefineSphere(points, inliers, sphere, min_radius, max_radius, options.huber_scale_m, 20);
+  if (start) {
+    std::vector<int> all(points.size());
+    for (size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    sphere = RefineSphere(points, all, *start, min_radius, max_radius, options.huber_scale_m, 20);
+    for (int k = 0; k < fit.points; ++k) {
+      const double r = (points[k] - sphere.center).norm() - sphere.radius;
+      if (std::abs(r) <= options.ransac_threshold_m) inliers.push_back(k);
+    }
+    if (inliers.size() < 4) {
+      fit.failure = "no sphere";
+      return fit;
+    }
+    sphere =
+        RefineSphere(points, inliers, sphere, min_radius, max_radius, options.huber_scale_m, 20);
+  } else {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    cloud->reserve(points.size());
+    for (const Eigen::Vector3d& p : points) {
+      cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                     static_cast<float>(p.z())));
+    }
+    pcl::SampleConsensusModelSphere<pcl::PointXYZ>::Ptr model(
+        new pcl::SampleConsensusModelSphere<pcl::PointXYZ>(cloud));
+    model->setRadiusLimits(min_radius, max_radius);
+    // "RANSAC found no model" is a result here (reported in SphereFit::failure), not a log line.
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model);
+    ransac.setDistanceThreshold(options.ransac_threshold_m);
+    ransac.setMaxIterations(options.ransac_max_iterations);
+    if (!ransac.computeModel()) {
+      fit.failure = "RANSAC found no sphere";
+      return fit;
+    }
+    ransac.getInliers(inliers);
+    Eigen::VectorXf coefficients;
+    ransac.getModelCoefficients(coefficients);
+    if (coefficients.size() != 4 || inliers.size() < 4) {
+      fit.failure = "RANSAC found no sphere";
+      return fit;
+    }
+    sphere =
+        RefineSphere(points, inliers,
+                     {coefficients.head<3>().cast<double>(), static_cast<double>(coefficients[3])},
+                     min_radius, max_radius, options.huber_scale_m, 20);
+  }
   // Inliers of the refined sphere (the refinement may recover points RANSAC's sample missed).
   std::vector<int> refined_inliers;
   for (int k = 0; k < fit.points; ++k) {

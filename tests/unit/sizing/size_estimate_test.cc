@@ -213,6 +213,61 @@ TEST(SphereFitTest, NoisyCapsAreWeakButTheSigmaSaysSo) {
   EXPECT_GE(stats.within_2_sigma, 0.5 * stats.n);
 }
 
+// The algebraic start (sizing.sphere_algebraic_start) recovers an exact sphere; caps moved by
+// 0.5 mm of range noise change its diameter by well under a millimetre (as RANSAC's: 0.27
+// against 0.28 mm here); a flat patch gives no sphere.
+TEST(SphereFitTest, AlgebraicStartIsExactAndMovesLittleWithTheInput) {
+  SizingOptions algebraic;
+  algebraic.sphere_algebraic_start = true;
+  std::mt19937_64 rng(3);
+  {
+    const Fruit fruit{Eigen::Vector3d(0.1, 1.3, 0.2), 0.07};
+    std::vector<Eigen::Vector3d> p;
+    for (const auto& q : CapPoints(fruit, Eigen::Vector3d::Zero(), 200, 0.0, 1.2, rng)) {
+      p.push_back(q.cast<double>());
+    }
+    const SphereFit fit = FitSphere(p, algebraic);
+    ASSERT_TRUE(fit.valid) << fit.failure;
+    EXPECT_NEAR(fit.diameter_m, 0.07, 1e-4);
+    EXPECT_LT((fit.center - fruit.center).norm(), 1e-4);
+  }
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  double moved[2] = {0.0, 0.0};
+  int pairs = 0;
+  for (int t = 0; t < 60; ++t) {
+    const Fruit fruit{Eigen::Vector3d(0.3 * u(rng), 1.2, 0.2 * u(rng)), 0.04 + 0.04 * u(rng)};
+    std::vector<Eigen::Vector3d> p, q;
+    for (const auto& point : CapPoints(fruit, Eigen::Vector3d::Zero(), 40, 0.005, 1.0, rng)) {
+      p.push_back(point.cast<double>());
+      q.push_back(p.back() + 0.0005 * gauss(rng) * p.back().normalized());
+    }
+    const SizingOptions options[2] = {SizingOptions(), algebraic};
+    bool both = true;
+    double change[2];
+    for (int k = 0; k < 2; ++k) {
+      const SphereFit a = FitSphere(p, options[k]), b = FitSphere(q, options[k]);
+      both = both && a.valid && b.valid;
+      change[k] = std::abs(a.diameter_m - b.diameter_m);
+    }
+    if (!both) continue;
+    ++pairs;
+    moved[0] += change[0];
+    moved[1] += change[1];
+  }
+  std::printf("mean diameter change over %d pairs: RANSAC start %.2f mm, algebraic %.2f mm\n",
+              pairs, 1e3 * moved[0] / std::max(pairs, 1), 1e3 * moved[1] / std::max(pairs, 1));
+  ASSERT_GT(pairs, 30);
+  EXPECT_LT(moved[1] / pairs, 0.0005);
+
+  // A flat patch of leaf: no fruit-sized sphere, with either start.
+  std::vector<Eigen::Vector3d> flat;
+  for (int i = 0; i < 100; ++i) flat.emplace_back(0.1 * u(rng), 1.0, 0.1 * u(rng));
+  const SphereFit with = FitSphere(flat, algebraic), without = FitSphere(flat, SizingOptions());
+  EXPECT_FALSE(with.valid) << with.diameter_m;
+  EXPECT_FALSE(without.valid) << without.diameter_m;
+}
+
 TEST(MaskExtentTest, HighPercentileResistsOcclusion) {
   const geometry::CameraModel camera = RowCamera();
   std::mt19937_64 rng(3);
