@@ -99,7 +99,6 @@ class OusterScanBuilder {
   // The frame being gathered, if any (at the end of the stream).
   std::optional<LidarScan> Flush();
 
-  const OusterSensorInfo& info() const { return info_; }
   // Columns seen twice in one frame so far (the later one is kept).
   uint64_t duplicate_columns() const { return duplicate_columns_; }
 

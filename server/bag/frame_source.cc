@@ -341,10 +341,7 @@ class SessionStreamer {
     if (!scan.ok()) return DecodeFailure(scan.status(), topic, stamp);
     scan->stamp_s = stamp;
     ++stats_.decoded[topic];
-    ++stats_.scans;
-    stats_.points += scan->points.size();
-    if (absl::Status sent = sink_.OnScan(*std::move(scan)); !sent.ok()) return sent;
-    return DrainFrames(now_s_);
+    return SendScan(*std::move(scan));
   }
 
   // Packets carry no header: the bag time of the first packet of a frame dates its scan. A packet
@@ -371,6 +368,11 @@ class SessionStreamer {
     const double stamp = scan.stamp_s;
     AdvanceTime(stamp);
     if (!CheckStamp(topic, stamp)) return DrainFrames(now_s_);
+    return SendScan(std::move(scan));
+  }
+
+  // A scan whose stamp passed CheckStamp, to the sink.
+  absl::Status SendScan(fusion::LidarScan scan) {
     ++stats_.scans;
     stats_.points += scan.points.size();
     if (absl::Status sent = sink_.OnScan(std::move(scan)); !sent.ok()) return sent;
