@@ -102,6 +102,7 @@ int Run(const ServerConfig& config, const char* argv0) {
   jobs::JobQueueOptions qopts;
   qopts.workers = config.workers;
   qopts.stage_delay_ms = config.job_stage_delay_ms;
+  qopts.time_limit_s = config.job_time_limit_s;
   jobs::JobQueue queue(store->get(), &*blobs, qopts);
   jobs::LocalizeJobConfig localize;
   if (!config.calibration.empty()) {
@@ -210,6 +211,9 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", c.log_level, "trace|debug|info|warn|error")->capture_default_str();
   app.add_option("--calibration", c.calibration,
                  "rig calibration (rig.yaml format) for bags without camera_info or /tf_static");
+  app.add_option("--job-time-limit-s", c.job_time_limit_s,
+                 "a job running longer than this fails, naming the limit (0: no limit)")
+      ->capture_default_str();
   app.add_option("--job-stage-delay-ms", c.job_stage_delay_ms,
                  "testing aid: sleep this long at every job stage boundary")
       ->capture_default_str();

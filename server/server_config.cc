@@ -34,6 +34,9 @@ absl::Status ServerConfig::Validate() const {
   if (tls_cert.empty() != tls_key.empty()) {
     return absl::InvalidArgumentError("--tls-cert and --tls-key go together");
   }
+  if (!(job_time_limit_s >= 0.0)) {
+    return absl::InvalidArgumentError("--job-time-limit-s must be >= 0 (0: no limit)");
+  }
   if (job_stage_delay_ms < 0) {
     return absl::InvalidArgumentError("--job-stage-delay-ms must be >= 0");
   }

@@ -21,6 +21,8 @@ struct ServerConfig {
   std::string web_root;
   std::string log_level = "info";
   int job_stage_delay_ms = 0;
+  // A job running longer than this fails, naming the limit (0: no limit).
+  double job_time_limit_s = 6 * 3600.0;
   // Rig calibration (rig.yaml format): topics, intrinsics, extrinsic, time offset for bags that
   // do not carry them.
   std::string calibration;

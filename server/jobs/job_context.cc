@@ -3,6 +3,8 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "base/status_macros.h"
 #include "server/store/sqlite_store.h"
 #include "spdlog/spdlog.h"
 
@@ -10,7 +12,7 @@ namespace orchard::jobs {
 
 JobContext::JobContext(store::JobRecord job, store::Store* store, store::BlobStore* blobs,
                        const std::atomic<bool>* stopping, std::string owner, int64_t lease_ms,
-                       int stage_delay_ms, std::function<void()> on_change)
+                       int stage_delay_ms, std::function<void()> on_change, double time_limit_s)
     : job_(std::move(job)),
       store_(store),
       blobs_(blobs),
@@ -18,7 +20,19 @@ JobContext::JobContext(store::JobRecord job, store::Store* store, store::BlobSto
       owner_(std::move(owner)),
       lease_ms_(lease_ms),
       stage_delay_ms_(stage_delay_ms),
-      on_change_(std::move(on_change)) {}
+      on_change_(std::move(on_change)),
+      time_limit_s_(time_limit_s),
+      started_(std::chrono::steady_clock::now()) {}
+
+absl::Status JobContext::CheckTimeLimit(const std::string& where) const {
+  if (time_limit_s_ <= 0.0) return absl::OkStatus();
+  const double ran_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  if (ran_s <= time_limit_s_) return absl::OkStatus();
+  return absl::DeadlineExceededError(absl::StrFormat(
+      "job J%d ran past its time limit of %g s (orchardd --job-time-limit-s) %s, after %.1f s",
+      job_.id, time_limit_s_, where, ran_s));
+}
 
 void JobContext::CloseStage() {
   if (stage_.empty()) return;
@@ -37,6 +51,7 @@ absl::Status JobContext::BeginStage(const std::string& stage, double fraction,
   if (now.ok() && now->cancel_requested) {
     return absl::CancelledError(absl::StrCat("cancelled before stage '", stage, "'"));
   }
+  ORCHARD_RETURN_IF_ERROR(CheckTimeLimit(absl::StrCat("before stage '", stage, "'")));
   if (absl::Status s = store_->RenewLease(job_.id, owner_, store::NowMs() + lease_ms_); !s.ok()) {
     return s;
   }
@@ -60,6 +75,7 @@ absl::Status JobContext::CheckPoint() {
   if (now.ok() && now->cancel_requested) {
     return absl::CancelledError(absl::StrCat("cancelled during stage '", stage_, "'"));
   }
+  ORCHARD_RETURN_IF_ERROR(CheckTimeLimit(absl::StrCat("during stage '", stage_, "'")));
   return store_->RenewLease(job_.id, owner_, store::NowMs() + lease_ms_);
 }
 

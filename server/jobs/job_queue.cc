@@ -39,6 +39,7 @@ absl::Status JobQueueOptions::Validate() const {
   if (lease_ms < 1000) return absl::InvalidArgumentError("lease_ms must be >= 1000");
   if (poll_ms < 10) return absl::InvalidArgumentError("poll_ms must be >= 10");
   if (stage_delay_ms < 0) return absl::InvalidArgumentError("stage_delay_ms must be >= 0");
+  if (!(time_limit_s >= 0.0)) return absl::InvalidArgumentError("time_limit_s must be >= 0");
   return absl::OkStatus();
 }
 
@@ -112,8 +113,9 @@ void JobQueue::RunOne(const store::JobRecord& job) {
                                               "no runner for job kind ", store::ToString(job.kind)))
                                         : absl::OkStatus();
   if (s.ok()) {
-    JobContext ctx(job, store_, blobs_, &stopping_, owner_, options_.lease_ms,
-                   options_.stage_delay_ms, [this] { Notify(); });
+    JobContext ctx(
+        job, store_, blobs_, &stopping_, owner_, options_.lease_ms, options_.stage_delay_ms,
+        [this] { Notify(); }, options_.time_limit_s);
     s = RunGuardedJob(it->second, ctx);
   }
   if (s.ok()) {

@@ -25,6 +25,9 @@ struct JobQueueOptions {
   // Testing aid: each stage boundary sleeps this long, so a job is reliably
   // running when a test interrupts it.
   int stage_delay_ms = 0;
+  // A job running longer than this (seconds, 0: no limit) fails at its next stage boundary or
+  // checkpoint, naming the limit, so a runaway job cannot hold its orchard's queue for ever.
+  double time_limit_s = 6 * 3600.0;
   absl::Status Validate() const;
 };
 

@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,50 @@ TEST_F(SlowJobTest, CancelStopsARunningJob) {
   const auto job = nlohmann::json::parse(watch.out);
   EXPECT_EQ(job["state"], "cancelled");
   EXPECT_THAT(watch.err, ::testing::HasSubstr("orchard: error: job " + created.job()));
+}
+
+// Slow jobs under a time limit shorter than them: each fails naming the limit, its session is
+// failed and empty, and the worker goes on to the orchard's next job.
+class TimeLimitTest : public SlowJobTest {
+ protected:
+  std::vector<std::string> ServerArgs() const override {
+    return {"--job-stage-delay-ms", "1500", "--job-time-limit-s", "2"};
+  }
+};
+
+TEST_F(TimeLimitTest, AJobPastItsTimeLimitFailsNamingItAndTheQueueGoesOn) {
+  const std::string bag = MakeBag("limit.bag");
+  const std::string first = StartSession("limit", bag).job();
+  const std::string second = StartSession("limit", bag).job();
+  ASSERT_FALSE(first.empty() || second.empty());
+  for (const std::string& id : {first, second}) {
+    auto job = api_->WaitForJob(id, std::chrono::seconds(120));
+    ASSERT_TRUE(job.ok()) << job.status();
+    EXPECT_EQ(job->state(), v1::JOB_STATE_FAILED);
+    EXPECT_EQ(job->error().code(), static_cast<int>(grpc::StatusCode::DEADLINE_EXCEEDED));
+    EXPECT_THAT(job->error().message(), ::testing::HasSubstr("time limit of 2 s"));
+    EXPECT_THAT(job->error().message(), ::testing::HasSubstr("--job-time-limit-s"));
+    v1::Session session;
+    ASSERT_TRUE(api_->GetSession(job->session(), &session).ok());
+    EXPECT_EQ(session.state(), v1::SESSION_STATE_FAILED);
+    EXPECT_EQ(session.fruit_count(), 0);
+  }
+  EXPECT_TRUE(HealthServing());
+}
+
+TEST(ServerFlagsTest, ANegativeJobTimeLimitIsRefusedAtStart) {
+  const std::string dir = ::testing::TempDir() + "/orchardd_bad_limit";
+  const std::string command = std::string(ORCHARDD_PATH) + " --data-dir " + dir +
+                              " --grpc-addr 127.0.0.1:0 --http-addr 127.0.0.1:0" +
+                              " --job-time-limit-s -1 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[512];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  const int status = pclose(pipe);
+  EXPECT_NE(status, 0) << out;
+  EXPECT_THAT(out, ::testing::HasSubstr("--job-time-limit-s must be >= 0")) << out;
 }
 
 // Two workers, slow jobs: one orchard's jobs wait for each other, another orchard's run beside.
