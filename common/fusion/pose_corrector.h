@@ -166,6 +166,12 @@ class PoseCorrector {
   void DropCorrectionsBefore(double time_s) { corrections_.DropBefore(time_s); }
 
   const Stats& stats() const { return stats_; }
+  // The odometry prior of the next AddScans (options' prior_translation_m, prior_rotation_rad):
+  // the LiDAR odometry holds the rotation where the gyro predicted it.
+  void SetPrior(double translation_m, double rotation_rad) {
+    options_.prior_translation_m = translation_m;
+    options_.prior_rotation_rad = rotation_rad;
+  }
   // Means of the map voxels with at least min_voxel_points points (map frame), for checks.
   std::vector<Eigen::Vector3f> MapPoints() const;
 

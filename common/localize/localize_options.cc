@@ -61,6 +61,11 @@ absl::Status LocalizeOptions::Validate() const {
   }
   ORCHARD_RETURN_IF_ERROR(Prefixed("window", window.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("pose_correction", pose_correction.Validate()));
+  if (odometry_source != "topic" && odometry_source != "lidar") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "odometry.source must be \"topic\" or \"lidar\", got \"", odometry_source, "\""));
+  }
+  ORCHARD_RETURN_IF_ERROR(Prefixed("odometry.lidar", lidar_odometry.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("fusion", fusion.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("extrinsic_check", extrinsic_check.Validate()));
   ORCHARD_RETURN_IF_ERROR(Prefixed("tracking", tracking.Validate()));

@@ -9,6 +9,7 @@
 #include "absl/status/status.h"
 #include "fusion/extrinsic_check.h"
 #include "fusion/fuse_frame.h"
+#include "fusion/lidar_odometry.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
 #include "geometry/georeference.h"
@@ -135,6 +136,11 @@ struct LocalizeOptions {
   // 3.4 cm, and per-tree batch MAE 30.2 / 15.3 / 4.5 -> 3.4 / 12.1 / 2.8 % (07-04 / 07-19 /
   // 08-13), position median 2.0-2.8 -> 0.8-1.3 cm; row 404 +1.0 -> +1.6 %, batch MAE 2.9 ->
   // 2.4 %.
+  // Where the poses come from: "topic" (the bag's odometry topic, e.g. Faster-LIO's /Odometry;
+  // a bag without one fails, naming it) or "lidar" (the built-in LiDAR odometry,
+  // fusion/lidar_odometry.h, METHOD.md section A; the bag's odometry, if any, is not used).
+  std::string odometry_source = "topic";
+  fusion::LidarOdometryOptions lidar_odometry;
   fusion::PoseCorrectorOptions pose_correction = [] {
     fusion::PoseCorrectorOptions p;
     p.prior_translation_m = 0.006;

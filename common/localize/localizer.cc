@@ -13,6 +13,7 @@
 #include "common/base/status_macros.h"
 #include "fusion/extrinsic_check.h"
 #include "fusion/fuse_frame.h"
+#include "fusion/lidar_odometry.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
 #include "fusion/scan_crop.h"
@@ -54,6 +55,7 @@ class SessionLocalizer::Impl {
         layout_(std::move(layout)),
         segmenter_(std::move(segmenter)),
         corrector_(options_.pose_correction),
+        lidar_odometry_(options_.lidar_odometry),
         window_(options_.window),
         map_(fusion::VoxelMapOptions{options_.pipeline.map_voxel_m}),
         tracker_(options_.tracking),
@@ -94,11 +96,30 @@ class SessionLocalizer::Impl {
   bool HasRig() const { return rig_.has_value(); }
 
   absl::Status AddPose(const fusion::PoseSample& pose) {
+    if (options_.odometry_source == "lidar") {
+      ++summary_.poses_ignored;  // the built-in LiDAR odometry gives the poses
+      return absl::OkStatus();
+    }
+    return AddOdometryPose(pose);
+  }
+
+  absl::Status AddOdometryPose(const fusion::PoseSample& pose) {
     if (odometry_.empty()) first_pose_xy_ = pose.map_from_body.translation().head<2>();
     ORCHARD_RETURN_IF_ERROR(odometry_.Add(pose));
     ORCHARD_RETURN_IF_ERROR(ExtendCorrected());
     ResolveGps();
     return Advance(false);
+  }
+
+  absl::Status AddGyro(double stamp_s, const Eigen::Vector3d& rate_body) {
+    if (options_.odometry_source != "lidar") return absl::OkStatus();
+    const Clock::time_point t0 = Clock::now();
+    absl::StatusOr<std::vector<fusion::PoseSample>> poses =
+        lidar_odometry_.AddGyro(stamp_s, rate_body);
+    odometry_s_ += Seconds(t0);
+    if (!poses.ok()) return poses.status();
+    for (const fusion::PoseSample& p : *poses) ORCHARD_RETURN_IF_ERROR(AddOdometryPose(p));
+    return absl::OkStatus();
   }
 
   absl::Status AddGps(const fusion::GpsSample& gps) {
@@ -117,6 +138,16 @@ class SessionLocalizer::Impl {
   absl::Status AddScan(fusion::LidarScan scan) {
     ++summary_.scans_received;
     fusion::CropRange(&scan, options_.pipeline.max_point_range_m);
+    if (options_.odometry_source == "lidar" && !scan.points.empty()) {
+      const Clock::time_point t0 = Clock::now();
+      absl::StatusOr<std::vector<fusion::PoseSample>> poses =
+          lidar_odometry_.AddScan(scan, rig_ ? rig_->body_from_lidar : body_from_lidar_);
+      odometry_s_ += Seconds(t0);
+      if (!poses.ok()) return poses.status();
+      pending_scans_.push_back(std::move(scan));
+      for (const fusion::PoseSample& p : *poses) ORCHARD_RETURN_IF_ERROR(AddOdometryPose(p));
+      return Advance(false);
+    }
     pending_scans_.push_back(std::move(scan));
     return Advance(false);
   }
@@ -162,6 +193,7 @@ class SessionLocalizer::Impl {
             {"stream.track", track_s_},
             {"stream.accumulate", accumulate_s_ - correct_s_},
             {"stream.pose_correction", correct_s_},
+            {"stream.lidar_odometry", odometry_s_},
             {"stream.extrinsic_check", extrinsic_s_}};
   }
   bool ExtrinsicCheckCanJudge() const {
@@ -172,6 +204,17 @@ class SessionLocalizer::Impl {
     auto stage = [&](const std::string& name, double fraction) -> absl::Status {
       return on_stage ? on_stage(name, fraction) : absl::OkStatus();
     };
+    if (options_.odometry_source == "lidar") {
+      ORCHARD_ASSIGN_OR_RETURN(const std::vector<fusion::PoseSample> rest,
+                               lidar_odometry_.Finish());
+      for (const fusion::PoseSample& p : rest) ORCHARD_RETURN_IF_ERROR(AddOdometryPose(p));
+      const fusion::LidarOdometry::Stats st = lidar_odometry_.stats();
+      summary_.lidar_odometry = absl::StrFormat(
+          "%d scans (%d turned with the gyro), %.1f m walked, %d registrations rejected; first "
+          "pose levelled on %d ground points (roll %.2f deg, pitch %.2f deg)",
+          st.scans, st.scans_with_gyro, st.distance_m, st.registration.registrations_rejected,
+          st.ground_inliers, st.level_roll_rad * 180 / M_PI, st.level_pitch_rad * 180 / M_PI);
+    }
     ORCHARD_RETURN_IF_ERROR(Advance(true));
     for (const auto& [stage, seconds] : StreamStageSeconds()) {
       summary_.stage_seconds[stage] = seconds;
@@ -458,6 +501,8 @@ class SessionLocalizer::Impl {
   fusion::Trajectory odometry_;
   fusion::Trajectory trajectory_;  // corrected
   fusion::PoseCorrector corrector_;
+  fusion::LidarOdometry lidar_odometry_;
+  double odometry_s_ = 0.0;
   double corrected_until_ = 0.0;
   fusion::PointWindow window_;
   fusion::VoxelMap map_;
@@ -493,6 +538,9 @@ absl::Status SessionLocalizer::SetRig(const RigState& rig) { return impl_->SetRi
 bool SessionLocalizer::HasRig() const { return impl_->HasRig(); }
 absl::Status SessionLocalizer::AddPose(const fusion::PoseSample& p) { return impl_->AddPose(p); }
 absl::Status SessionLocalizer::AddScan(fusion::LidarScan s) { return impl_->AddScan(std::move(s)); }
+absl::Status SessionLocalizer::AddGyro(double stamp_s, const Eigen::Vector3d& rate_body) {
+  return impl_->AddGyro(stamp_s, rate_body);
+}
 absl::Status SessionLocalizer::AddGps(const fusion::GpsSample& g) { return impl_->AddGps(g); }
 absl::Status SessionLocalizer::AddFrame(fusion::CameraFrame f) {
   return impl_->AddFrame(std::move(f));

@@ -87,6 +87,8 @@ struct LocalizeSummary {
   int64_t gps_fixes = 0;        // received
   std::string georeference;     // the GPS georeference's brief report, or why there is none
   std::string pose_correction;  // LiDAR pose correction report (empty: disabled)
+  std::string lidar_odometry;   // the built-in LiDAR odometry's report (empty: not used)
+  int64_t poses_ignored = 0;    // odometry messages not used (odometry_source "lidar")
   std::string extrinsic_check;  // the extrinsic rotation check's report (empty: disabled)
   std::string refinement_report;
   bool refinement_converged = false;
@@ -138,6 +140,9 @@ class SessionLocalizer {
   bool HasRig() const;
   absl::Status AddPose(const fusion::PoseSample& pose);
   absl::Status AddScan(fusion::LidarScan scan);
+  // The body's angular velocity (body frame, rad/s), for the built-in LiDAR odometry's turns;
+  // ignored unless odometry_source is "lidar".
+  absl::Status AddGyro(double stamp_s, const Eigen::Vector3d& rate_body);
   absl::Status AddGps(const fusion::GpsSample& gps);
   absl::Status AddFrame(fusion::CameraFrame frame);
 

@@ -121,8 +121,9 @@ class TopicResolver {
 
 class Assessor {
  public:
-  Assessor(const BagSummary& summary, const SensorProfile& profile, BagAssessment* out)
-      : summary_(summary), profile_(profile), out_(*out) {}
+  Assessor(const BagSummary& summary, const SensorProfile& profile, bool poses_from_lidar,
+           BagAssessment* out)
+      : summary_(summary), profile_(profile), poses_from_lidar_(poses_from_lidar), out_(*out) {}
 
   void Run() {
     out_.path = summary_.path;
@@ -133,7 +134,12 @@ class Assessor {
     NoteSubstitutions();
     AssessLidar();
     AssessRequired(PipelineInput::kImage);
-    AssessRequired(PipelineInput::kOdometry);
+    if (poses_from_lidar_) {
+      MarkUnused(PipelineInput::kOdometry,
+                 "poses from the built-in LiDAR odometry (odometry.source=lidar)");
+    } else {
+      AssessRequired(PipelineInput::kOdometry);
+    }
     AssessOptional();
     AssessRates();
     AssessTimeOverlap();
@@ -213,7 +219,11 @@ class Assessor {
   void AssessRequired(PipelineInput input) {
     const InputAssessment& assessment = At(input);
     if (assessment.state == InputState::kUsed) return;
-    Fail(absl::StrCat("no ", assessment.spec().description, ": ", assessment.note));
+    Fail(absl::StrCat("no ", assessment.spec().description, ": ", assessment.note,
+                      input == PipelineInput::kOdometry
+                          ? " (or let the job compute them from the LiDAR: --param "
+                            "odometry.source=lidar)"
+                          : ""));
   }
 
   void AssessOptional() {
@@ -352,6 +362,7 @@ class Assessor {
 
   const BagSummary& summary_;
   const SensorProfile& profile_;
+  bool poses_from_lidar_;
   BagAssessment& out_;
 };
 
@@ -388,9 +399,10 @@ const std::string& BagAssessment::TopicFor(PipelineInput input) const {
                                                                             : *kEmpty;
 }
 
-BagAssessment Assess(const BagSummary& summary, const SensorProfile& profile) {
+BagAssessment Assess(const BagSummary& summary, const SensorProfile& profile,
+                     bool poses_from_lidar) {
   BagAssessment assessment;
-  Assessor(summary, profile, &assessment).Run();
+  Assessor(summary, profile, poses_from_lidar, &assessment).Run();
   return assessment;
 }
 

@@ -61,8 +61,10 @@ struct BagAssessment {
   const std::string& TopicFor(PipelineInput input) const;
 };
 
-// `profile` should be valid (InspectBag checks it).
-BagAssessment Assess(const BagSummary& summary, const SensorProfile& profile);
+// `profile` should be valid (InspectBag checks it). `poses_from_lidar`: the job computes the
+// poses with the built-in LiDAR odometry, so an odometry topic is not needed (and not read).
+BagAssessment Assess(const BagSummary& summary, const SensorProfile& profile,
+                     bool poses_from_lidar = false);
 
 // OK when processable, else FailedPrecondition("PATH cannot be processed:
 // ERROR; ERROR") naming the missing topics and their expected types.

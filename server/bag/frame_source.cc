@@ -629,8 +629,8 @@ absl::Status StreamSession(const std::vector<std::string>& bag_paths, const Sens
   if (bag_paths.empty()) return absl::InvalidArgumentError("no bags to stream");
   if (absl::Status valid = profile.Validate(); !valid.ok()) return valid;
   if (absl::Status valid = options.Validate(); !valid.ok()) return valid;
-  absl::StatusOr<SessionTopics> topics =
-      ResolveSessionTopics(bag_paths, profile, options.require_masks, options.clock_jump_s);
+  absl::StatusOr<SessionTopics> topics = ResolveSessionTopics(
+      bag_paths, profile, options.require_masks, options.clock_jump_s, options.poses_from_lidar);
   if (!topics.ok()) return topics.status();
   const bool packets = !topics->lidar_packets.empty();
   SessionStreamer streamer(*std::move(topics), profile, options, sink, out);

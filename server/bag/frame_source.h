@@ -42,6 +42,9 @@ struct StreamOptions {
   // masks topic and images without a mask are skipped. When false, images
   // without a mask are delivered without labels (and counted).
   bool require_masks = false;
+  // True when the job computes its poses from the LiDAR (odometry.source "lidar"): the bags
+  // need no odometry topic, and one that is there is not read.
+  bool poses_from_lidar = false;
   // Images waiting for their mask (or masks for their image) at most; older
   // ones are given up when more arrive.
   int max_pending_frames = 8;
@@ -102,6 +105,7 @@ struct StreamStats {
 // sensor_msgs/Imu, in the IMU's frame.
 struct ImuSample {
   double stamp_s = 0.0;
+  std::string frame_id;  // header.frame_id, without a leading '/'
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();     // rad/s
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();  // m/s^2, specific force
   // Absent when the message has none (orientation_covariance[0] == -1).

@@ -45,6 +45,8 @@ absl::StatusOr<ImuSample> ImuFromMessage(const sensor_msgs::Imu& imu) {
   }
   ImuSample sample;
   sample.stamp_s = imu.header.stamp.toSec();
+  sample.frame_id = imu.header.frame_id;
+  if (!sample.frame_id.empty() && sample.frame_id.front() == '/') sample.frame_id.erase(0, 1);
   sample.angular_velocity = Eigen::Vector3d(w.x, w.y, w.z);
   sample.linear_acceleration = Eigen::Vector3d(a.x, a.y, a.z);
   if (imu.orientation_covariance[0] != -1.0) sample.orientation = Rotation(imu.orientation);

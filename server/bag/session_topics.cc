@@ -83,7 +83,7 @@ BagSummary MergeSummaries(const std::vector<BagSummary>& bags) {
 
 absl::StatusOr<SessionTopics> ResolveSessionTopics(const std::vector<std::string>& bag_paths,
                                                    const SensorProfile& profile, bool require_masks,
-                                                   double clock_jump_s) {
+                                                   double clock_jump_s, bool poses_from_lidar) {
   SessionTopics out;
   for (const std::string& path : bag_paths) {
     absl::StatusOr<BagSummary> summary = InspectBag(path, profile);
@@ -101,7 +101,7 @@ absl::StatusOr<SessionTopics> ResolveSessionTopics(const std::vector<std::string
           bag.path, NanosToSeconds(before.end_time_ns - bag.start_time_ns), before.path));
     }
   }
-  const BagAssessment assessment = Assess(MergeSummaries(out.bags), profile);
+  const BagAssessment assessment = Assess(MergeSummaries(out.bags), profile, poses_from_lidar);
   if (absl::Status processable = CheckProcessable(assessment); !processable.ok()) {
     return processable;
   }

@@ -45,9 +45,11 @@ BagSummary MergeSummaries(const std::vector<BagSummary>& bags);
 // (missing images, LiDAR, odometry), or when `require_masks` and no masks
 // topic is found; InvalidArgument when a bag starts more than `clock_jump_s`
 // before the previous one ends (wrong order or overlapping bags).
+// `poses_from_lidar`: no odometry topic is needed, and none is read.
 absl::StatusOr<SessionTopics> ResolveSessionTopics(const std::vector<std::string>& bag_paths,
                                                    const SensorProfile& profile, bool require_masks,
-                                                   double clock_jump_s);
+                                                   double clock_jump_s,
+                                                   bool poses_from_lidar = false);
 
 }  // namespace orchard::bag
 

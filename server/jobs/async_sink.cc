@@ -70,6 +70,10 @@ absl::Status AsyncSink::OnGps(const bag::GpsFix& fix) {
   return Push([this, fix] { return inner_->OnGps(fix); });
 }
 
+absl::Status AsyncSink::OnImu(const bag::ImuSample& imu) {
+  return Push([this, imu] { return inner_->OnImu(imu); });
+}
+
 absl::Status AsyncSink::OnScan(fusion::LidarScan scan) {
   auto shared = std::make_shared<fusion::LidarScan>(std::move(scan));
   return Push([this, shared] { return inner_->OnScan(std::move(*shared)); });

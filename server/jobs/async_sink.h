@@ -25,6 +25,7 @@ class AsyncSink : public bag::SensorSink {
   absl::Status OnPose(const fusion::PoseSample& pose) override;
   absl::Status OnScan(fusion::LidarScan scan) override;
   absl::Status OnGps(const bag::GpsFix& fix) override;
+  absl::Status OnImu(const bag::ImuSample& imu) override;
   absl::Status OnFrame(fusion::CameraFrame frame) override;
 
   // Waits until the queue is drained and the worker stopped; the inner sink's first error.

@@ -56,11 +56,11 @@ absl::Status ForUser(const absl::Status& s, const std::string& path, const store
 }
 
 absl::StatusOr<InspectedBag> Inspect(const store::BagRecord& record, store::BlobStore& blobs,
-                                     const bag::SensorProfile& profile) {
+                                     const bag::SensorProfile& profile, bool poses_from_lidar) {
   std::string path = blobs.Absolute(record.path);
   absl::StatusOr<bag::BagSummary> summary = bag::InspectBag(path, profile);
   if (!summary.ok()) return ForUser(summary.status(), path, record);
-  bag::BagAssessment assessment = bag::Assess(*summary, profile);
+  bag::BagAssessment assessment = bag::Assess(*summary, profile, poses_from_lidar);
   if (absl::Status s = bag::CheckProcessable(assessment); !s.ok()) {
     return ForUser(s, path, record);
   }
@@ -155,6 +155,8 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tree_source", s.tree_source},
           {"gps_fixes", s.gps_fixes},
           {"pose_correction", s.pose_correction},
+          {"lidar_odometry", s.lidar_odometry},
+          {"poses_ignored", s.poses_ignored},
           {"extrinsic_check", s.extrinsic_check},
           {"refinement",
            {{"report", s.refinement_report},
@@ -284,12 +286,16 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
   }
 
   ORCHARD_RETURN_IF_ERROR(ctx.BeginStage("inspect", 0.02, "reading bag indexes"));
+  // Whether the bags need an odometry topic (bad parameters are reported below, with the rest).
+  const absl::StatusOr<localize::LocalizeOptions> early = JobOptions(ctx.job(), true);
+  const bool poses_from_lidar = early.ok() && early->odometry_source == "lidar";
   std::vector<InspectedBag> bags;
   std::vector<std::string> paths;
   bool masks_available = false;
   double duration = 0;
   for (size_t i = 0; i < session.bags.size(); ++i) {
-    ORCHARD_ASSIGN_OR_RETURN(InspectedBag b, Inspect(session.bags[i], *ctx.blobs(), profile));
+    ORCHARD_ASSIGN_OR_RETURN(InspectedBag b,
+                             Inspect(session.bags[i], *ctx.blobs(), profile, poses_from_lidar));
     for (const bag::TopicSummary& t : b.summary.topics) {
       if (t.name == profile.masks_topic && t.message_count > 0) masks_available = true;
     }
@@ -386,6 +392,7 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     sink_ptr = &sink;
     bag::StreamOptions stream_options;
     stream_options.require_masks = pass_options.segmentation.backend == "masks";
+    stream_options.poses_from_lidar = pass_options.odometry_source == "lidar";
     stream_options.bag_readers = pass_options.pipeline.bag_readers;
     stream_options.camera_time_offset_s =
         (config.calibration ? config.calibration->camera_time_offset_s : 0.0) +

@@ -127,6 +127,20 @@ absl::Status LocalizeSink::OnGps(const bag::GpsFix& fix) {
   return localizer_->AddGps(sample);
 }
 
+absl::Status LocalizeSink::OnImu(const bag::ImuSample& imu) {
+  std::optional<geometry::Pose> body_from_imu;
+  if (!imu.frame_id.empty() && imu.frame_id != frames_.body) {
+    body_from_imu = Lookup(frames_.body, imu.frame_id);
+  } else if (imu.frame_id == frames_.body) {
+    body_from_imu = geometry::Pose::Identity();
+  }
+  if (!body_from_imu) body_from_imu = Lookup(frames_.body, frames_.lidar);
+  if (!body_from_imu && fallback_) body_from_imu = fallback_->body_from_lidar;
+  const Eigen::Matrix3d rotation =
+      body_from_imu ? Eigen::Matrix3d(body_from_imu->linear()) : Eigen::Matrix3d::Identity();
+  return localizer_->AddGyro(imu.stamp_s, rotation * imu.angular_velocity);
+}
+
 absl::Status LocalizeSink::OnScan(fusion::LidarScan scan) {
   if (!rig_set_ && !transforms_.empty()) {
     // Scans need body_from_lidar before the first image resolves the whole rig.

@@ -37,6 +37,8 @@ class LocalizeSink : public bag::SensorSink {
   absl::Status OnPose(const fusion::PoseSample& pose) override;
   absl::Status OnScan(fusion::LidarScan scan) override;
   absl::Status OnGps(const bag::GpsFix& fix) override;
+  // The gyro, turned into the body frame (the IMU frame from /tf_static, else the LiDAR's).
+  absl::Status OnImu(const bag::ImuSample& imu) override;
   absl::Status OnFrame(fusion::CameraFrame frame) override;
 
   // After the stream: frames still waiting for the rig are given to the localizer, or the reason

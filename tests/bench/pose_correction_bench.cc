@@ -14,6 +14,9 @@
 //                         # the localizer's pose_correction defaults
 //                         [--per-trunk]   # each corrected pass-to-pass pair
 //                         [--sim SCENARIO --sim-seed N [--sim-set k=v ...]]
+//                         [--lidar-odometry [--no-gyro]] [--lo-opt name=value ...]  # the raw
+//                         # poses from fusion::LidarOdometry (its registration's options; the
+//                         # bag's IMU as its gyro unless --no-gyro), not /Odometry
 //
 // With --sim (the scenario, seed and --set knobs the bag was simulated with) it rebuilds the
 // walk and scores the poses against it: the error of the raw and of the corrected pose of the
@@ -27,10 +30,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "fusion/lidar_odometry.h"
 #include "fusion/point_window.h"
 #include "fusion/pose_corrector.h"
 #include "fusion/trajectory.h"
@@ -63,8 +68,12 @@ using orchard::geometry::WrapAngle;
 
 class CorrectionSink : public orchard::bag::SensorSink {
  public:
-  explicit CorrectionSink(PoseCorrectorOptions options)
+  // `lidar_odometry`: the poses come from fusion::LidarOdometry on the scans, not /Odometry.
+  CorrectionSink(PoseCorrectorOptions options,
+                 std::optional<orchard::fusion::LidarOdometryOptions> lidar_odometry)
       : corrector_(options),
+        lidar_odometry_(lidar_odometry.value_or(orchard::fusion::LidarOdometryOptions())),
+        use_lidar_odometry_(lidar_odometry.has_value()),
         maps_{orchard::fusion::VoxelMap({kMapVoxelM}), orchard::fusion::VoxelMap({kMapVoxelM}),
               orchard::fusion::VoxelMap({kMapVoxelM}), orchard::fusion::VoxelMap({kMapVoxelM})} {}
 
@@ -77,17 +86,47 @@ class CorrectionSink : public orchard::bag::SensorSink {
     return absl::OkStatus();
   }
   absl::Status OnPose(const orchard::fusion::PoseSample& pose) override {
-    if (odometry_.empty()) first_yaw_ = Yaw(pose.map_from_body);
-    if (absl::Status s = odometry_.Add(pose); !s.ok()) return s;
-    return Advance(false);
+    return use_lidar_odometry_ ? absl::OkStatus() : AddPose(pose);
   }
   absl::Status OnScan(orchard::fusion::LidarScan scan) override {
+    if (use_lidar_odometry_ && !scan.points.empty()) {
+      absl::StatusOr<std::vector<orchard::fusion::PoseSample>> poses =
+          lidar_odometry_.AddScan(scan, body_from_lidar_);
+      if (!poses.ok()) return poses.status();
+      pending_.push_back(std::move(scan));
+      for (const orchard::fusion::PoseSample& p : *poses) {
+        if (absl::Status s = AddPose(p); !s.ok()) return s;
+      }
+      return absl::OkStatus();
+    }
     pending_.push_back(std::move(scan));
     return Advance(false);
   }
   absl::Status OnFrame(orchard::fusion::CameraFrame) override { return absl::OkStatus(); }
+  // The simulator's IMU is the LiDAR's (os_imu = os_sensor).
+  absl::Status OnImu(const orchard::bag::ImuSample& imu) override {
+    if (!use_lidar_odometry_ || !use_gyro_) return absl::OkStatus();
+    absl::StatusOr<std::vector<orchard::fusion::PoseSample>> poses =
+        lidar_odometry_.AddGyro(imu.stamp_s, body_from_lidar_.linear() * imu.angular_velocity);
+    if (!poses.ok()) return poses.status();
+    for (const orchard::fusion::PoseSample& p : *poses) {
+      if (absl::Status s = AddPose(p); !s.ok()) return s;
+    }
+    return absl::OkStatus();
+  }
+  void set_use_gyro(bool use) { use_gyro_ = use; }
 
-  absl::Status Finish() { return Advance(true); }
+  absl::Status Finish() {
+    if (use_lidar_odometry_) {
+      absl::StatusOr<std::vector<orchard::fusion::PoseSample>> rest = lidar_odometry_.Finish();
+      if (!rest.ok()) return rest.status();
+      for (const orchard::fusion::PoseSample& p : *rest) {
+        if (absl::Status s = AddPose(p); !s.ok()) return s;
+      }
+    }
+    return Advance(true);
+  }
+  const orchard::fusion::LidarOdometry& lidar_odometry() const { return lidar_odometry_; }
 
   const PoseCorrector& corrector() const { return corrector_; }
   const std::vector<PoseCorrector::ScanResult>& results() const { return results_; }
@@ -97,6 +136,12 @@ class CorrectionSink : public orchard::bag::SensorSink {
   const orchard::fusion::Trajectory& odometry() const { return odometry_; }
 
  private:
+  absl::Status AddPose(const orchard::fusion::PoseSample& pose) {
+    if (odometry_.empty()) first_yaw_ = Yaw(pose.map_from_body);
+    if (absl::Status s = odometry_.Add(pose); !s.ok()) return s;
+    return Advance(false);
+  }
+
   absl::Status Advance(bool flush) {
     while (!pending_.empty()) {
       orchard::fusion::LidarScan& scan = pending_.front();
@@ -142,6 +187,9 @@ class CorrectionSink : public orchard::bag::SensorSink {
   }
 
   PoseCorrector corrector_;
+  orchard::fusion::LidarOdometry lidar_odometry_;
+  bool use_lidar_odometry_ = false;
+  bool use_gyro_ = true;
   Pose body_from_lidar_ = Pose::Identity();
   orchard::fusion::Trajectory odometry_;
   orchard::fusion::PointWindow window_;
@@ -351,6 +399,8 @@ int main(int argc, char** argv) {
   SimWalk walk;
   // The localizer's settings (its odometry prior), so that the bench shows what a job does.
   PoseCorrectorOptions options = orchard::localize::LocalizeOptions().pose_correction;
+  std::optional<orchard::fusion::LidarOdometryOptions> lidar_odometry;
+  bool no_gyro = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -370,6 +420,19 @@ int main(int argc, char** argv) {
       walk.sets.emplace_back(argv[++i]);
     } else if (a == "--per-trunk") {
       per_trunk = true;
+    } else if (a == "--lidar-odometry") {
+      if (!lidar_odometry) lidar_odometry = orchard::fusion::LidarOdometryOptions();
+    } else if (a == "--lo-opt" && has_value) {
+      if (!lidar_odometry) lidar_odometry = orchard::fusion::LidarOdometryOptions();
+      const std::string kv = argv[++i];
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos || !SetOption(&lidar_odometry->registration, kv.substr(0, eq),
+                                                std::atof(kv.c_str() + eq + 1))) {
+        std::fprintf(stderr, "unknown option %s\n", kv.c_str());
+        return 2;
+      }
+    } else if (a == "--no-gyro") {
+      no_gyro = true;
     } else if (a == "--disable") {
       options.enabled = false;
     } else if (a == "--opt" && has_value) {
@@ -398,7 +461,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  CorrectionSink sink(options);
+  CorrectionSink sink(options, lidar_odometry);
+  sink.set_use_gyro(!no_gyro);
   orchard::bag::StreamStats stats;
   const auto start = std::chrono::steady_clock::now();
   absl::Status status = orchard::bag::StreamSession(bags, orchard::bag::SensorProfile(),
@@ -440,6 +504,17 @@ int main(int argc, char** argv) {
                 static_cast<long long>(cs.trunk_matches), cs.trunk_landmarks);
   }
 
+  if (lidar_odometry) {
+    const orchard::fusion::LidarOdometry::Stats ls = sink.lidar_odometry().stats();
+    std::printf(
+        "lidar odometry (the raw poses): %lld scans (%lld turned with the gyro), %.1f m, %.2f "
+        "ms/scan, %lld registrations rejected, levelled on %d ground points (roll %.2f pitch "
+        "%.2f deg)\n",
+        static_cast<long long>(ls.scans), static_cast<long long>(ls.scans_with_gyro), ls.distance_m,
+        ls.registration.total_ms / std::max<int64_t>(1, ls.scans),
+        static_cast<long long>(ls.registration.registrations_rejected), ls.ground_inliers,
+        ls.level_roll_rad * 180 / kPi, ls.level_pitch_rad * 180 / kPi);
+  }
   std::printf("corrections map_from_odom (t from the first scan):\n");
   double next_print = -1e9;
   const double t0 = results.empty() ? 0.0 : results.front().stamp_s;

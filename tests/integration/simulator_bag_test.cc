@@ -52,6 +52,20 @@ class SimulatorBagTest : public ServerTest {
     EXPECT_EQ(shown.exit_code, 0) << Describe(shown);
     return json::parse(shown.out)["result"];
   }
+
+  // `orchard eval` of the orchard's export against the simulation's ground truth (the --json
+  // report; empty on failure).
+  json EvalOrchard(const std::string& orchard, const std::string& sim_dir) {
+    const std::string exported = ScratchFile(orchard + "_eval_export.json");
+    const CliResult exp = RunCliAgainst(
+        *server_, {"export", "--orchard", orchard, "--format", "json", "--out", exported});
+    EXPECT_EQ(exp.exit_code, 0) << Describe(exp);
+    const CliResult eval = RunProgram({ORCHARD_CLI_PATH, "--json", "eval", "--truth",
+                                       sim_dir + "/ground_truth.json", "--export", exported},
+                                      {}, std::chrono::seconds(120));
+    EXPECT_EQ(eval.exit_code, 0) << Describe(eval);
+    return eval.exit_code == 0 ? json::parse(eval.out) : json::object();
+  }
 };
 
 // How many of a session's exported fruits carry the tree whose truth trunk is nearest to them
@@ -91,6 +105,16 @@ constexpr double kMaxCountErrorPercent = 10.0;
 constexpr double kMaxMedianPositionErrorM = 0.03;
 constexpr double kMaxSizeMaeCm = 1.0;
 
+// One session of an `orchard eval` report within the bounds above.
+void ExpectTinySessionFound(const json& s) {
+  const json& count = s["count"];
+  EXPECT_GT(count["estimated"].get<int>(), 0);
+  EXPECT_LE(count["abs_error_percent"].get<double>(), kMaxCountErrorPercent) << s.dump();
+  EXPECT_LE(s["position_error_m"]["median"].get<double>(), kMaxMedianPositionErrorM);
+  EXPECT_LE(s["size_abs_error_cm"]["mean"].get<double>(), kMaxSizeMaeCm);
+  EXPECT_GE(s["matching"]["matched"].get<int>(), count["estimated"].get<int>() * 8 / 10);
+}
+
 TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
   const std::string out = SimulateTiny("1");
   ASSERT_FALSE(out.empty());
@@ -125,24 +149,11 @@ TEST_F(SimulatorBagTest, TinyScenarioSessionsAreProcessed) {
   EXPECT_EQ(listed_dates, dates);
 
   // The fruits the server found, scored against the simulator's ground truth.
-  const std::string exported = ScratchFile("export.json");
-  const CliResult exp = RunCliAgainst(
-      *server_, {"export", "--orchard", "tiny", "--format", "json", "--out", exported});
-  ASSERT_EQ(exp.exit_code, 0) << Describe(exp);
-  const CliResult eval = RunProgram({ORCHARD_CLI_PATH, "--json", "eval", "--truth",
-                                     out + "/ground_truth.json", "--export", exported},
-                                    {}, std::chrono::seconds(120));
-  ASSERT_EQ(eval.exit_code, 0) << Describe(eval);
-  const json report = json::parse(eval.out);
+  const json report = EvalOrchard("tiny", out);
   ASSERT_EQ(report["sessions"].size(), 2u);
   for (const json& s : report["sessions"]) {
     SCOPED_TRACE(s["date"].get<std::string>());
-    const json& count = s["count"];
-    EXPECT_GT(count["estimated"].get<int>(), 0);
-    EXPECT_LE(count["abs_error_percent"].get<double>(), kMaxCountErrorPercent) << s.dump();
-    EXPECT_LE(s["position_error_m"]["median"].get<double>(), kMaxMedianPositionErrorM);
-    EXPECT_LE(s["size_abs_error_cm"]["mean"].get<double>(), kMaxSizeMaeCm);
-    EXPECT_GE(s["matching"]["matched"].get<int>(), count["estimated"].get<int>() * 8 / 10);
+    ExpectTinySessionFound(s);
     EXPECT_EQ(s["estimated_without_tree"].get<int>(), 0);
   }
 }
@@ -197,6 +208,33 @@ TEST_F(SimulatorBagTest, RawOusterPacketBagsGiveTheFruitsOfPointCloudBags) {
     close += best < 0.02;
   }
   EXPECT_GE(close, static_cast<int>(kf.size()) * 9 / 10) << close << " of " << kf.size();
+}
+
+// A bag without an odometry topic (the public dataset's raw bags lack the Faster-LIO
+// /Odometry): the job fails naming it and the way out; with odometry.source=lidar the built-in
+// LiDAR odometry (turned by the bag's IMU) gives the poses, and the fruits are found.
+TEST_F(SimulatorBagTest, BagsWithoutOdometryAreLocalizedByTheLidarOdometry) {
+  const std::string out = SimulateTiny("1", {"odometry=0"}, "sim_no_odometry");
+  ASSERT_FALSE(out.empty());
+  const json truth = ReadJson(out + "/ground_truth.json");
+  const json& session = truth["sessions"][0];
+  const std::string bag = out + "/" + session["bags"][0].get<std::string>();
+
+  const CliResult refused = RunCliAgainst(*server_, {"--json", "upload", bag, "--orchard", "topic",
+                                                     "--date", session["date"], "--wait"});
+  EXPECT_NE(refused.exit_code, 0) << Describe(refused);
+  EXPECT_THAT(refused.out + refused.err, ::testing::HasSubstr("no poses"));
+  EXPECT_THAT(refused.out + refused.err, ::testing::HasSubstr("odometry.source=lidar"));
+
+  const json result = UploadSession(out, session, "lidar", {"odometry.source=lidar"});
+  ASSERT_TRUE(result.contains("localization")) << result.dump();
+  EXPECT_THAT(result["localization"]["lidar_odometry"].get<std::string>(),
+              ::testing::HasSubstr("turned with the gyro"));
+  EXPECT_EQ(result["stream"]["poses"], 0);
+
+  const json report = EvalOrchard("lidar", out);
+  ASSERT_EQ(report["sessions"].size(), 1u);
+  ExpectTinySessionFound(report["sessions"][0]);
 }
 
 // A layout imported as lat/lon is placed by the session's GPS fixes and aligned to its trunks:

@@ -1,6 +1,7 @@
 add_executable(fusion_test
   extrinsic_check_test.cc
   fuse_frame_test.cc
+  lidar_odometry_test.cc
   ouster_packets_test.cc
   point_window_test.cc
   pose_corrector_test.cc
