@@ -183,8 +183,49 @@ absl::StatusOr<OusterSensorInfo> ParseOusterMetadata(std::string_view json) {
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) info.lidar_to_sensor_mm(r, c) = (*to_sensor)[4 * r + c];
   }
+  if (Field(root, "imu_intrinsics", "imu_to_sensor_transform") != nullptr) {
+    absl::StatusOr<std::vector<double>> imu =
+        Numbers(root, "imu_intrinsics", "imu_to_sensor_transform", 16);
+    if (!imu.ok()) return imu.status();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) info.imu_to_sensor_mm(r, c) = (*imu)[4 * r + c];
+    }
+  }
+  if (const nlohmann::json* p = Field(*format, nullptr, "udp_profile_imu");
+      p != nullptr && p->is_string()) {
+    info.imu_profile = p->get<std::string>();
+  } else if (const nlohmann::json* c = Field(root, "config_params", "udp_profile_imu");
+             c != nullptr && c->is_string()) {
+    info.imu_profile = c->get<std::string>();
+  }
   if (absl::Status valid = info.Validate(); !valid.ok()) return valid;
   return info;
+}
+
+absl::StatusOr<OusterImuPacket> DecodeOusterImuPacket(const uint8_t* data, size_t size) {
+  if (size != kOusterImuPacketBytes) {
+    return absl::DataLossError(absl::StrCat("Ouster IMU packet of ", size, " bytes, expected ",
+                                            kOusterImuPacketBytes, " (LEGACY IMU profile)"));
+  }
+  auto float_at = [data](int offset) {
+    const uint32_t bits = static_cast<uint32_t>(Read(data + offset, 4));
+    float v = 0.0f;
+    std::memcpy(&v, &bits, sizeof v);
+    return static_cast<double>(v);
+  };
+  constexpr double kStandardGravity = 9.80665;
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+  OusterImuPacket p;
+  p.system_ns = Read(data, 8);
+  p.accel_ns = Read(data + 8, 8);
+  p.gyro_ns = Read(data + 16, 8);
+  p.acceleration_mps2 =
+      kStandardGravity * Eigen::Vector3d(float_at(24), float_at(28), float_at(32));
+  p.angular_velocity_rps = kRadPerDeg * Eigen::Vector3d(float_at(36), float_at(40), float_at(44));
+  if (!p.acceleration_mps2.allFinite() || !p.angular_velocity_rps.allFinite()) {
+    return absl::DataLossError("Ouster IMU packet with a reading that is not a number");
+  }
+  return p;
 }
 
 namespace {

@@ -46,6 +46,10 @@ struct OusterSensorInfo {
   double beam_offset_x_mm = 0.0;
   double beam_offset_z_mm = 0.0;
   Eigen::Matrix4d lidar_to_sensor_mm = Eigen::Matrix4d::Identity();
+  // The IMU (imu_to_sensor_transform; identity when the metadata has none) and its packets'
+  // profile (udp_profile_imu; only LEGACY packets are decoded).
+  Eigen::Matrix4d imu_to_sensor_mm = Eigen::Matrix4d::Identity();
+  std::string imu_profile = "LEGACY";
 
   int BytesPerPixel() const;
   int ColumnBytes() const;
@@ -57,6 +61,21 @@ struct OusterSensorInfo {
 // data_format, lidar_mode at the top) or the nested one (beam_intrinsics, lidar_intrinsics,
 // lidar_data_format, config_params). InvalidArgument naming the missing or bad field.
 absl::StatusOr<OusterSensorInfo> ParseOusterMetadata(std::string_view json);
+
+// One IMU packet of the LEGACY IMU profile (48 bytes, little endian): three sensor-clock
+// stamps, then the accelerometer (g) and the gyro (deg/s) as floats, here in SI units, in the
+// IMU's frame.
+struct OusterImuPacket {
+  uint64_t system_ns = 0;
+  uint64_t accel_ns = 0;
+  uint64_t gyro_ns = 0;
+  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_rps = Eigen::Vector3d::Zero();
+};
+inline constexpr size_t kOusterImuPacketBytes = 48;
+
+// DataLoss when `size` is not 48 bytes or a reading is not finite.
+absl::StatusOr<OusterImuPacket> DecodeOusterImuPacket(const uint8_t* data, size_t size);
 
 // One column of a lidar packet.
 struct OusterColumn {

@@ -258,11 +258,7 @@ class Assessor {
       MarkUnused(PipelineInput::kImuPackets,
                  absl::StrCat("IMU messages on ", imu.topic, " are used"));
     } else if (imu_packets.state == InputState::kUsed) {
-      if (!kOusterImuPacketDecoderAvailable) {
-        Warn(absl::StrCat("IMU only as raw Ouster packets on ", imu_packets.topic,
-                          ": IMU packets are not decoded; scans are deskewed "
-                          "from odometry only"));
-      }
+      // Decoded (fusion/ouster_packets.h, LEGACY IMU profile).
     } else if (imu.state != InputState::kDisabled) {
       Warn(absl::StrCat("no IMU: ", imu.note, "; scans are deskewed from odometry only"));
     }

@@ -159,6 +159,8 @@ class SessionStreamer {
         return absl::InvalidArgumentError(
             absl::StrCat(At(topic, stamp), " (", path, "): ", info.status().message()));
       }
+      imu_to_sensor_ = info->imu_to_sensor_mm.topLeftCorner<3, 3>();
+      imu_profile_ = info->imu_profile;
       ouster_.emplace(*std::move(info));
       return absl::OkStatus();
     }
@@ -323,6 +325,10 @@ class SessionStreamer {
       if (type != "sensor_msgs/Imu") return WrongType(message, PipelineInput::kImu);
       return HandleImu(message);
     }
+    if (topic == topics_.imu_packets) {
+      if (type != "ouster_ros/PacketMsg") return WrongType(message, PipelineInput::kImuPackets);
+      return HandleImuPacket(message);
+    }
     if (topic == topics_.gps) {
       if (type != "sensor_msgs/NavSatFix") return WrongType(message, PipelineInput::kGps);
       return HandleGps(message);
@@ -413,6 +419,35 @@ class SessionStreamer {
     ++stats_.decoded[topic];
     ++stats_.imu_samples;
     return sink_.OnImu(*sample);
+  }
+
+  // Raw Ouster IMU packets (LEGACY profile), dated by their bag time as the lidar packets are,
+  // turned into the sensor frame with the metadata's imu_to_sensor_transform.
+  absl::Status HandleImuPacket(const rosbag::MessageInstance& message) {
+    auto packet = Instantiate<ouster_ros::PacketMsg>(message);
+    if (!packet.ok()) return packet.status();
+    const std::string& topic = message.getTopic();
+    const double stamp = message.getTime().toSec();
+    if (imu_profile_ != "LEGACY") {
+      Skip("IMU profile not decoded", topic, stamp,
+           absl::StrCat("udp_profile_imu ", imu_profile_, " (only LEGACY is decoded)"));
+      return absl::OkStatus();
+    }
+    if (!CheckStamp(topic, stamp)) return absl::OkStatus();
+    absl::StatusOr<fusion::OusterImuPacket> decoded =
+        fusion::DecodeOusterImuPacket((*packet)->buf.data(), (*packet)->buf.size());
+    if (!decoded.ok()) {
+      Skip("corrupt message", topic, stamp, std::string(decoded.status().message()));
+      return absl::OkStatus();
+    }
+    ImuSample sample;
+    sample.stamp_s = stamp;
+    sample.frame_id = "os_sensor";
+    sample.angular_velocity = imu_to_sensor_ * decoded->angular_velocity_rps;
+    sample.linear_acceleration = imu_to_sensor_ * decoded->acceleration_mps2;
+    ++stats_.decoded[topic];
+    ++stats_.imu_samples;
+    return sink_.OnImu(sample);
   }
 
   absl::Status HandleGps(const rosbag::MessageInstance& message) {
@@ -610,6 +645,9 @@ class SessionStreamer {
   std::map<std::string, int> warnings_by_kind_;
   std::optional<geometry::CameraModel> camera_;
   std::optional<fusion::OusterScanBuilder> ouster_;
+  // From the Ouster metadata when the bags have it (identity and LEGACY otherwise).
+  Eigen::Matrix3d imu_to_sensor_ = Eigen::Matrix3d::Identity();
+  std::string imu_profile_ = "LEGACY";
   uint64_t packets_failed_ = 0;
   std::string first_packet_error_;
   double now_s_ = -INFINITY;

@@ -58,10 +58,8 @@ struct PipelineInputSpec {
 const std::vector<PipelineInputSpec>& PipelineInputSpecs();
 const PipelineInputSpec& SpecFor(PipelineInput input);
 
-// Raw Ouster lidar packets are turned into scans (fusion/ouster_packets.h);
-// raw IMU packets are not decoded yet: a bag with IMU only as packets gets a
-// warning from the inspector.
-inline constexpr bool kOusterImuPacketDecoderAvailable = false;
+// Raw Ouster lidar packets are turned into scans and raw IMU packets (LEGACY
+// profile) into IMU samples (fusion/ouster_packets.h).
 
 }  // namespace orchard::bag
 

@@ -17,8 +17,8 @@ namespace orchard::bag {
 
 std::vector<std::string> SessionTopics::All() const {
   std::vector<std::string> out;
-  for (const std::string* topic :
-       {&points, &lidar_packets, &image, &camera_info, &odometry, &masks, &tf_static, &imu, &gps}) {
+  for (const std::string* topic : {&points, &lidar_packets, &image, &camera_info, &odometry, &masks,
+                                   &tf_static, &imu, &imu_packets, &gps}) {
     if (!topic->empty() && std::find(out.begin(), out.end(), *topic) == out.end()) {
       out.push_back(*topic);
     }
@@ -116,6 +116,7 @@ absl::StatusOr<SessionTopics> ResolveSessionTopics(const std::vector<std::string
   out.masks = assessment.TopicFor(PipelineInput::kMasks);
   out.tf_static = assessment.TopicFor(PipelineInput::kTfStatic);
   out.imu = assessment.TopicFor(PipelineInput::kImu);
+  out.imu_packets = assessment.TopicFor(PipelineInput::kImuPackets);
   out.gps = assessment.TopicFor(PipelineInput::kGps);
   if (require_masks && out.masks.empty()) {
     const InputAssessment& masks = assessment.Input(PipelineInput::kMasks);

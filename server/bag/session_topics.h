@@ -30,6 +30,7 @@ struct SessionTopics {
   std::string masks;
   std::string tf_static;
   std::string imu;
+  std::string imu_packets;  // raw Ouster IMU packets, when there is no sensor_msgs/Imu topic
   std::string gps;
   std::vector<std::string> warnings;  // the assessment's
   std::vector<BagSummary> bags;       // per bag, in the given order

@@ -183,11 +183,11 @@ nlohmann::json GeoreferenceJson(const localize::LocalizeResult& r) {
 }
 
 nlohmann::json StreamJson(const bag::StreamStats& s) {
-  return {{"bags", s.bags},        {"message_bytes", s.message_bytes},
-          {"scans", s.scans},      {"points", s.points},
-          {"frames", s.frames},    {"frames_with_masks", s.frames_with_labels},
-          {"poses", s.poses},      {"skipped", s.skipped},
-          {"warnings", s.warnings}};
+  return {{"bags", s.bags},       {"message_bytes", s.message_bytes},
+          {"scans", s.scans},     {"points", s.points},
+          {"frames", s.frames},   {"frames_with_masks", s.frames_with_labels},
+          {"poses", s.poses},     {"imu_samples", s.imu_samples},
+          {"skipped", s.skipped}, {"warnings", s.warnings}};
 }
 
 CameraMove MoveOf(const localize::LocalizeOptions& o) {

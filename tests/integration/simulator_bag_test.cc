@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -235,6 +236,28 @@ TEST_F(SimulatorBagTest, BagsWithoutOdometryAreLocalizedByTheLidarOdometry) {
   const json report = EvalOrchard("lidar", out);
   ASSERT_EQ(report["sessions"].size(), 1u);
   ExpectTinySessionFound(report["sessions"][0]);
+}
+
+// The public dataset's raw bags as a whole: LiDAR and IMU as Ouster packets, no odometry. The
+// IMU packets are decoded and turn the LiDAR odometry's prediction.
+TEST_F(SimulatorBagTest, RawDatasetBagsOfPacketsWithoutOdometryAreLocalized) {
+  const std::string out =
+      SimulateTiny("1", {"odometry=0", "lidar_packets=1"}, "sim_raw_without_odometry");
+  ASSERT_FALSE(out.empty());
+  const json truth = ReadJson(out + "/ground_truth.json");
+  const json result = UploadSession(out, truth["sessions"][0], "raw", {"odometry.source=lidar"});
+  ASSERT_TRUE(result.contains("stream")) << result.dump();
+  EXPECT_GT(result["stream"]["imu_samples"].get<int>(), 0) << result["stream"].dump();
+  EXPECT_TRUE(result["stream"]["skipped"].empty()) << result["stream"].dump();
+  const std::string report = result["localization"]["lidar_odometry"];
+  // "N scans (M turned with the gyro)": every scan but the last waits for and gets its gyro.
+  int scans = 0, turned = 0;
+  ASSERT_EQ(std::sscanf(report.c_str(), "%d scans (%d turned", &scans, &turned), 2) << report;
+  EXPECT_GT(scans, 10);
+  EXPECT_GE(turned, scans - 1) << report;
+  const json eval = EvalOrchard("raw", out);
+  ASSERT_EQ(eval["sessions"].size(), 1u);
+  ExpectTinySessionFound(eval["sessions"][0]);
 }
 
 // A layout imported as lat/lon is placed by the session's GPS fixes and aligned to its trunks:

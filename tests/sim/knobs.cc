@@ -64,7 +64,8 @@ const std::vector<KnobInfo>& KnobTable() {
       KNOB(lidar_max_range_m, "m", "LiDAR maximum range"),
       KNOB(lidar_packets, "0/1",
            "raw Ouster packets (ouster_ros/PacketMsg, RNG19_RFL8_SIG16_NIR16) on "
-           "/ouster/lidar_packets instead of /ouster/points"),
+           "/ouster/lidar_packets instead of /ouster/points, and LEGACY IMU packets on "
+           "/ouster/imu_packets instead of /ouster/imu"),
       KNOB(imu_rate_hz, "Hz", "IMU rate"),
       KNOB(imu_gyro_noise_rps, "rad/s", "gyro white noise sigma per sample"),
       KNOB(imu_accel_noise_mps2, "m/s^2", "accelerometer white noise sigma per sample"),

@@ -4,7 +4,9 @@
 // for the decoder's tests (the reverse of fusion/ouster_packets.cc, written from the manual's
 // tables).
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -77,6 +79,28 @@ inline std::vector<uint8_t> EncodePacket(const OusterSensorInfo& info, int frame
           break;
       }
     }
+  }
+  return out;
+}
+
+// An IMU packet of the LEGACY IMU profile (the manual's table): three stamps, then the
+// accelerometer (g) and the gyro (deg/s) as little-endian floats.
+inline std::vector<uint8_t> EncodeImuPacket(uint64_t system_ns, uint64_t accel_ns, uint64_t gyro_ns,
+                                            const Eigen::Vector3d& accel_g,
+                                            const Eigen::Vector3d& gyro_dps) {
+  std::vector<uint8_t> out(kOusterImuPacketBytes, 0);
+  Put(out, 0, system_ns, 8);
+  Put(out, 8, accel_ns, 8);
+  Put(out, 16, gyro_ns, 8);
+  auto put_float = [&out](size_t at, double v) {
+    const float f = static_cast<float>(v);
+    uint32_t bits = 0;
+    std::memcpy(&bits, &f, sizeof bits);
+    Put(out, at, bits, 4);
+  };
+  for (int i = 0; i < 3; ++i) {
+    put_float(24 + 4 * i, accel_g[i]);
+    put_float(36 + 4 * i, gyro_dps[i]);
   }
   return out;
 }

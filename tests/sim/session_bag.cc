@@ -145,6 +145,17 @@ void SessionBag::WriteImu(double time, const ImuSample& sample) {
   bag_->write("/ouster/imu", Stamp(time), imu);
 }
 
+void SessionBag::WriteImuPacket(double time, const ImuSample& sample) {
+  constexpr double kStandardGravity = 9.80665;
+  constexpr double kDegPerRad = 180.0 / M_PI;
+  const uint64_t ns = static_cast<uint64_t>(std::llround(time * 1e9));
+  ouster_ros::PacketMsg packet;
+  packet.buf =
+      fusion::testing::EncodeImuPacket(ns, ns, ns, sample.linear_acceleration / kStandardGravity,
+                                       sample.angular_velocity * kDegPerRad);
+  bag_->write("/ouster/imu_packets", Stamp(time), packet);
+}
+
 void SessionBag::WriteImage(double time, const cv::Mat& rgb, bool bayer) {
   sensor_msgs::Image image;
   image.header = Header(time, "camera", seq_++);

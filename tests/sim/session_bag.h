@@ -42,6 +42,9 @@ class SessionBag {
   void WritePackets(double time, double period_s, int frame_id, const LidarScan& scan,
                     const fusion::OusterSensorInfo& sensor);
   void WriteImu(double time, const ImuSample& sample);
+  // The same sample as the Ouster sends it: a LEGACY IMU packet on /ouster/imu_packets (the
+  // simulator's IMU is the sensor's: identity imu_to_sensor_transform).
+  void WriteImuPacket(double time, const ImuSample& sample);
   void WriteImage(double time, const cv::Mat& rgb, bool bayer);
   void WriteCameraInfo(double time, const geometry::CameraModel& camera);
   void WriteMasks(double time, const cv::Mat& labels);

@@ -225,7 +225,11 @@ absl::StatusOr<SimSummary> RunSimulation(const SimOptions& options) {
           HashKey(session_key, static_cast<uint64_t>(kind), static_cast<uint64_t>(i));
       switch (kind) {
         case Event::kImu:
-          bag.WriteImu(stamp, imu.Sample(trajectory, t, key));
+          if (knobs.lidar_packets > 0) {
+            bag.WriteImuPacket(stamp, imu.Sample(trajectory, t, key));
+          } else {
+            bag.WriteImu(stamp, imu.Sample(trajectory, t, key));
+          }
           break;
         case Event::kGps:
           bag.WriteGps(stamp, gps.Fix(trajectory.WorldFromBody(t).translation(), t, key));

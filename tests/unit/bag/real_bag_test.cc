@@ -84,7 +84,8 @@ TEST_F(RealOusterBagTest, PacketsAreALidarSourceButTheBagLacksImagesAndPoses) {
   EXPECT_EQ(a.TopicFor(PipelineInput::kLidarMetadata), "/os_node0/metadata");
   EXPECT_EQ(a.TopicFor(PipelineInput::kImuPackets), "/os_node0/imu_packets");
   EXPECT_TRUE(a.Input(PipelineInput::kLidarPackets).substituted);
-  EXPECT_THAT(a.warnings, Contains(HasSubstr("IMU packets are not decoded")));
+  EXPECT_THAT(a.warnings, ::testing::Not(Contains(HasSubstr("not decoded"))));
+  EXPECT_THAT(a.warnings, ::testing::Not(Contains(HasSubstr("no IMU"))));
   EXPECT_THAT(a.warnings, ::testing::Not(Contains(HasSubstr("LiDAR only"))));
   EXPECT_THAT(a.ignored_topics, ::testing::IsEmpty());
 
@@ -93,6 +94,48 @@ TEST_F(RealOusterBagTest, PacketsAreALidarSourceButTheBagLacksImagesAndPoses) {
   EXPECT_THAT(a.errors[0],
               AllOf(HasSubstr("/spinnaker/image_raw"), HasSubstr("sensor_msgs/Image")));
   EXPECT_THAT(a.errors[1], AllOf(HasSubstr("/Odometry"), HasSubstr("nav_msgs/Odometry")));
+}
+
+// The real IMU packets: 48 bytes each, their gyro clock stepping by 10 ms (100 Hz), the sensor
+// nearly still and level on the rig (the accelerometer reads 1 g up, the gyro under 6 deg/s),
+// and the
+// metadata's IMU placement (identity rotation, a few mm off the sensor origin).
+TEST_F(RealOusterBagTest, ImuPacketsDecode) {
+  rosbag::Bag bag(RealBagPath(), rosbag::bagmode::Read);
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(bag, rosbag::TopicQuery("/os_node0/metadata"))) {
+    absl::StatusOr<fusion::OusterSensorInfo> info =
+        fusion::ParseOusterMetadata(m.instantiate<std_msgs::String>()->data);
+    ASSERT_TRUE(info.ok()) << info.status();
+    EXPECT_EQ(info->imu_profile, "LEGACY");
+    const Eigen::Matrix3d rotation = info->imu_to_sensor_mm.topLeftCorner<3, 3>();
+    const double offset_mm = info->imu_to_sensor_mm.topRightCorner<3, 1>().norm();
+    EXPECT_TRUE(rotation.isIdentity(1e-9));
+    EXPECT_GT(offset_mm, 1.0);
+    EXPECT_LT(offset_mm, 30.0);
+  }
+  std::vector<fusion::OusterImuPacket> packets;
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(bag, rosbag::TopicQuery("/os_node0/imu_packets"))) {
+    const boost::shared_ptr<ouster_ros::PacketMsg> message = m.instantiate<ouster_ros::PacketMsg>();
+    ASSERT_NE(message, nullptr);
+    absl::StatusOr<fusion::OusterImuPacket> p =
+        fusion::DecodeOusterImuPacket(message->buf.data(), message->buf.size());
+    ASSERT_TRUE(p.ok()) << p.status();
+    packets.push_back(*p);
+  }
+  ASSERT_EQ(packets.size(), 10u);
+  std::vector<double> steps_ms;
+  for (size_t i = 0; i < packets.size(); ++i) {
+    const fusion::OusterImuPacket& p = packets[i];
+    // Up is the sensor's z; the readings run 2-5 % over 1 g (9.97-10.34 m/s^2 here).
+    EXPECT_NEAR(p.acceleration_mps2.norm(), 9.81, 0.8) << i;
+    EXPECT_GT(p.acceleration_mps2.z(), 0.99 * p.acceleration_mps2.norm()) << i;
+    EXPECT_LT(p.angular_velocity_rps.norm(), 0.1) << i;
+    if (i > 0) steps_ms.push_back((p.gyro_ns - packets[i - 1].gyro_ns) * 1e-6);
+  }
+  std::sort(steps_ms.begin(), steps_ms.end());
+  EXPECT_NEAR(steps_ms[steps_ms.size() / 2], 10.0, 0.5);
 }
 
 // The real packets through the decoder: every packet is the metadata's size, the 32 packets are

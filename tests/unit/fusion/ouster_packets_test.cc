@@ -1,6 +1,7 @@
 #include "fusion/ouster_packets.h"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -223,6 +224,9 @@ TEST(OusterMetadataTest, ReadsTheSharedSensorFiles) {
   EXPECT_DOUBLE_EQ(pcap->lidar_to_sensor_mm(0, 0), -1.0);
   EXPECT_DOUBLE_EQ(pcap->lidar_to_sensor_mm(2, 3), 36.18);
   EXPECT_EQ(pcap->PacketBytes(), 32 + 16 * (12 + 128 * 4) + 32);
+  EXPECT_EQ(pcap->imu_profile, "LEGACY");
+  EXPECT_DOUBLE_EQ(pcap->imu_to_sensor_mm(0, 3), 6.253);
+  EXPECT_DOUBLE_EQ(pcap->imu_to_sensor_mm(1, 3), -11.775);
 
   absl::StatusOr<OusterSensorInfo> rig =
       ParseOusterMetadata(ReadText(dir + "/orchard-rig/ouster_os0_128_2048x10_metadata.json"));
@@ -234,13 +238,45 @@ TEST(OusterMetadataTest, ReadsTheSharedSensorFiles) {
   EXPECT_EQ(rig->PacketBytes(), 32 + 16 * (12 + 128 * 12) + 32);
 }
 
+TEST(OusterImuPacketTest, DecodesStampsAndReadingsInSiUnits) {
+  const std::vector<uint8_t> bytes =
+      testing::EncodeImuPacket(1000000001, 1000000002, 1000000003, Eigen::Vector3d(0.5, -0.25, 1.0),
+                               Eigen::Vector3d(90.0, -45.0, 180.0));
+  ASSERT_EQ(bytes.size(), 48u);
+  // Written out from the manual's table: the gyro's z float at byte 44.
+  float gyro_z = 0.0f;
+  std::memcpy(&gyro_z, bytes.data() + 44, sizeof gyro_z);
+  EXPECT_FLOAT_EQ(gyro_z, 180.0f);
+  absl::StatusOr<OusterImuPacket> p = DecodeOusterImuPacket(bytes.data(), bytes.size());
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ(p->system_ns, 1000000001u);
+  EXPECT_EQ(p->accel_ns, 1000000002u);
+  EXPECT_EQ(p->gyro_ns, 1000000003u);
+  EXPECT_NEAR(p->acceleration_mps2.x(), 0.5 * 9.80665, 1e-6);
+  EXPECT_NEAR(p->acceleration_mps2.y(), -0.25 * 9.80665, 1e-6);
+  EXPECT_NEAR(p->acceleration_mps2.z(), 9.80665, 1e-6);
+  EXPECT_NEAR(p->angular_velocity_rps.x(), M_PI / 2, 1e-6);
+  EXPECT_NEAR(p->angular_velocity_rps.y(), -M_PI / 4, 1e-6);
+  EXPECT_NEAR(p->angular_velocity_rps.z(), M_PI, 1e-6);
+
+  EXPECT_TRUE(absl::IsDataLoss(DecodeOusterImuPacket(bytes.data(), 47).status()));
+  std::vector<uint8_t> longer = bytes;
+  longer.push_back(0);
+  EXPECT_TRUE(absl::IsDataLoss(DecodeOusterImuPacket(longer.data(), longer.size()).status()));
+  const std::vector<uint8_t> nan = testing::EncodeImuPacket(
+      0, 0, 0, Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Vector3d::Zero());
+  EXPECT_TRUE(absl::IsDataLoss(DecodeOusterImuPacket(nan.data(), nan.size()).status()));
+}
+
 TEST(OusterMetadataTest, ReadsTheNestedLayout) {
   const std::string json = R"({
-    "config_params": {"lidar_mode": "512x10", "udp_profile_lidar": "LEGACY"},
+    "config_params": {"lidar_mode": "512x10", "udp_profile_lidar": "LEGACY",
+                      "udp_profile_imu": "ACCEL32_GYRO32_NMEA"},
     "beam_intrinsics": {"beam_altitude_angles": [1.5, -1.5], "beam_azimuth_angles": [3, -3],
                         "lidar_origin_to_beam_origin_mm": 15.8,
                         "beam_to_lidar_transform": [1,0,0,15.8, 0,1,0,0, 0,0,1,2.0, 0,0,0,1]},
     "lidar_intrinsics": {"lidar_to_sensor_transform": [1,0,0,0, 0,1,0,0, 0,0,1,38.2, 0,0,0,1]},
+    "imu_intrinsics": {"imu_to_sensor_transform": [0,-1,0,6.2, 1,0,0,-11.8, 0,0,1,7.6, 0,0,0,1]},
     "lidar_data_format": {"columns_per_frame": 512, "columns_per_packet": 16,
                           "pixels_per_column": 2}})";
   absl::StatusOr<OusterSensorInfo> info = ParseOusterMetadata(json);
@@ -250,6 +286,9 @@ TEST(OusterMetadataTest, ReadsTheNestedLayout) {
   EXPECT_EQ(info->columns_per_frame, 512);
   EXPECT_DOUBLE_EQ(info->beam_offset_z_mm, 2.0);
   EXPECT_DOUBLE_EQ(info->lidar_to_sensor_mm(2, 3), 38.2);
+  EXPECT_DOUBLE_EQ(info->imu_to_sensor_mm(0, 1), -1.0);
+  EXPECT_DOUBLE_EQ(info->imu_to_sensor_mm(1, 3), -11.8);
+  EXPECT_EQ(info->imu_profile, "ACCEL32_GYRO32_NMEA");
   EXPECT_EQ(info->PacketBytes(), 16 * (16 + 2 * 12 + 4));
 }
 
