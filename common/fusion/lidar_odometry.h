@@ -36,7 +36,10 @@ struct LidarOdometryOptions {
     r.prior_rotation_rad = 0.0;
     r.map_keep_radius_m = 30.0;
     // Finer than the pose correction's 0.10 m: one scan then fills map voxels with enough
-    // points to register the next against (no odometry carries the first scans).
+    // points to register the next against (no odometry carries the first scans). 0.06 suits the
+    // rig's 128 beams (tuning row 404 2.9 % mean count error against 3.9 %, held-out row 505
+    // the same, the rig-rate row 401 0.45 against 0.53 x real time), but a 32-beam LiDAR (the
+    // unit test's) then slides 4 m along a row.
     r.scan_voxel_m = 0.04;
     r.min_voxel_points = 3;
     r.min_correspondences = 50;
