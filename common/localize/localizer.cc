@@ -96,10 +96,9 @@ class SessionLocalizer::Impl {
   bool HasRig() const { return rig_.has_value(); }
 
   absl::Status AddPose(const fusion::PoseSample& pose) {
-    if (options_.odometry_source == "lidar") {
-      ++summary_.poses_ignored;  // the built-in LiDAR odometry gives the poses
-      return absl::OkStatus();
-    }
+    // With the built-in LiDAR odometry the job does not read an odometry topic; poses given
+    // all the same are not used.
+    if (options_.odometry_source == "lidar") return absl::OkStatus();
     return AddOdometryPose(pose);
   }
 

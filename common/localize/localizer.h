@@ -88,7 +88,6 @@ struct LocalizeSummary {
   std::string georeference;     // the GPS georeference's brief report, or why there is none
   std::string pose_correction;  // LiDAR pose correction report (empty: disabled)
   std::string lidar_odometry;   // the built-in LiDAR odometry's report (empty: not used)
-  int64_t poses_ignored = 0;    // odometry messages not used (odometry_source "lidar")
   std::string extrinsic_check;  // the extrinsic rotation check's report (empty: disabled)
   std::string refinement_report;
   bool refinement_converged = false;

@@ -156,7 +156,6 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"gps_fixes", s.gps_fixes},
           {"pose_correction", s.pose_correction},
           {"lidar_odometry", s.lidar_odometry},
-          {"poses_ignored", s.poses_ignored},
           {"extrinsic_check", s.extrinsic_check},
           {"refinement",
            {{"report", s.refinement_report},

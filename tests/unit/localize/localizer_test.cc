@@ -258,6 +258,24 @@ TEST(OptionsTableTest, MissedFramesKeysAreSetAndValidated) {
             absl::StatusCode::kInvalidArgument);
 }
 
+TEST(OptionsTableTest, OdometryKeysAreSetAndValidated) {
+  LocalizeOptions o;
+  EXPECT_EQ(o.odometry_source, "topic");
+  ASSERT_TRUE(ApplyOptionsJson({{"odometry.source", "lidar"},
+                                {"odometry.lidar.use_gyro", false},
+                                {"odometry.lidar.scan_voxel_m", 0.06}},
+                               &o)
+                  .ok());
+  EXPECT_EQ(o.odometry_source, "lidar");
+  EXPECT_FALSE(o.lidar_odometry.use_gyro);
+  EXPECT_DOUBLE_EQ(o.lidar_odometry.registration.scan_voxel_m, 0.06);
+  const absl::Status bad = ApplyOptionsJson({{"odometry.source", "gps"}}, &o);
+  EXPECT_EQ(bad.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(bad.message()).find("odometry.source"), std::string::npos) << bad;
+  EXPECT_EQ(ApplyOptionsJson({{"odometry.lidar.gyro_prior_rotation_rad", -1.0}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(SessionLocalizerTest, WithoutDepthGatingTheWallPullsFruitsBack) {
   const SyntheticScene scene = MakeScene();
   LocalizeOptions o = MaskOptions();
