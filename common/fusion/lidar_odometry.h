@@ -27,9 +27,10 @@
 namespace orchard::fusion {
 
 struct LidarOdometryOptions {
-  // The scan-to-map registration. Its prior holds each scan near the constant-velocity
-  // prediction; its map is local (a row's passes are tied together by the localizer's own pose
-  // correction afterwards).
+  // The scan-to-map registration: no translation prior (the constant-velocity prediction is
+  // no odometry), a local map (a row's passes are tied together by the localizer's own pose
+  // correction afterwards), a wider kernel and more iterations than the pose correction's, for
+  // the prediction's larger errors.
   PoseCorrectorOptions registration = [] {
     PoseCorrectorOptions r;
     r.prior_translation_m = 0.0;
