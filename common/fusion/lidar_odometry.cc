@@ -224,17 +224,14 @@ absl::Status LidarOdometry::Bootstrap(const Waiting& scan) {
     first_scan_ = scan;
     return absl::OkStatus();
   }
-  const Eigen::Vector3d velocity = velocity_;
-  const Eigen::Vector3d angular_velocity = angular_velocity_;
-  const double gyro_samples = static_cast<double>(stats_.gyro_samples);
+  // Everything but the velocity (and the gyro samples) starts again.
   registration_ = PoseCorrector(options_.registration);
   model_ = Trajectory();
   has_last_ = false;
   last_mid_s_ = -1e300;
+  const int64_t gyro_samples = stats_.gyro_samples;
   stats_ = Stats();
-  stats_.gyro_samples = static_cast<int64_t>(gyro_samples);
-  velocity_ = velocity;
-  angular_velocity_ = angular_velocity;
+  stats_.gyro_samples = gyro_samples;
   ORCHARD_RETURN_IF_ERROR(Register(first_scan_->scan, first_scan_->body_from_lidar));
   first_scan_.reset();
   return Register(scan.scan, scan.body_from_lidar);
