@@ -8,6 +8,7 @@
 #include "common/base/status_macros.h"
 #include "localize/tree_step.h"
 #include "refinement/reprojection_refinement.h"
+#include "sizing/one_sphere.h"
 #include "sizing/size_estimate.h"
 #include "tracking/count_rule.h"
 #include "tracking/fragment_merge.h"
@@ -202,6 +203,38 @@ std::optional<Eigen::Vector3d> PositionOf(const PipelineOptions& options,
   return position;
 }
 
+// Up to `max_points` of a track's gated points, spread over its observations.
+std::vector<Eigen::Vector3d> SpreadPoints(const tracking::Track& track, size_t max_points) {
+  size_t total = 0;
+  for (const fusion::Observation& o : track.observations) total += o.points_map.size();
+  const size_t stride = std::max<size_t>(1, (total + max_points - 1) / max_points);
+  std::vector<Eigen::Vector3d> out;
+  size_t k = 0;
+  for (const fusion::Observation& o : track.observations) {
+    for (const Eigen::Vector3f& p : o.points_map) {
+      if (k++ % stride == 0) out.push_back(p.cast<double>());
+    }
+  }
+  return out;
+}
+
+// The sphere merge's one-sphere test on two tracks' points (sizing/one_sphere.h): the union's
+// sphere at most `one_sphere_max_diameter_ratio` x the session's median diameter, its RMS at
+// most `one_sphere_max_rms_ratio` x the median RMS of the fruits' own fits.
+bool OnOneSphere(const tracking::Track& a, const tracking::Track& b, double median_m,
+                 double median_rms_m, const sizing::SizingOptions& sizing,
+                 const tracking::SphereMergeOptions& merge) {
+  if (!(median_rms_m > 0.0)) return false;
+  constexpr size_t kMaxPointsPerTrack = 300;
+  sizing::OneSphereLimits limits;
+  limits.max_diameter_m = merge.one_sphere_max_diameter_ratio * median_m;
+  limits.max_rms_m = merge.one_sphere_max_rms_ratio * median_rms_m;
+  limits.min_inlier_fraction = merge.one_sphere_min_inlier_fraction;
+  return sizing::TestOneSphere(SpreadPoints(a, kMaxPointsPerTrack),
+                               SpreadPoints(b, kMaxPointsPerTrack), limits, sizing)
+      .one;
+}
+
 // The sphere merge (tracking/sphere_merge.h) on the sized tracks, in place; merged tracks are
 // sized again from all their observations.
 absl::Status MergeOverlappingFruits(const LocalizeOptions& options,
@@ -212,9 +245,24 @@ absl::Status MergeOverlappingFruits(const LocalizeOptions& options,
                                     std::vector<tracking::Track>& tracks) {
   std::vector<std::optional<double>> diameters;
   for (const sizing::SizeEstimate& size : sizes) diameters.push_back(size.diameter_m);
-  ORCHARD_ASSIGN_OR_RETURN(const tracking::SphereMergeResult merge,
-                           tracking::GroupOverlappingFruits(tracks, positions, diameters,
-                                                            input.camera.fx, merge_options));
+  // The LiDAR's noise on one fruit: the median residual of the fruits' own sphere fits.
+  std::vector<double> rms;
+  for (const sizing::SizeEstimate& size : sizes) {
+    if (size.sphere_rms_m) rms.push_back(*size.sphere_rms_m);
+  }
+  constexpr size_t kLeastFits = 5;
+  double median_rms_m = 0.0;
+  if (rms.size() >= kLeastFits) {
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    median_rms_m = rms[rms.size() / 2];
+  }
+  const tracking::OneSphereTest one_sphere = [&](int a, int b, double median_m) {
+    return OnOneSphere(tracks[a], tracks[b], median_m, median_rms_m, options.sizing, merge_options);
+  };
+  ORCHARD_ASSIGN_OR_RETURN(
+      const tracking::SphereMergeResult merge,
+      tracking::GroupOverlappingFruits(tracks, positions, diameters, input.camera.fx, merge_options,
+                                       one_sphere));
   if (merge.merges == 0) return absl::OkStatus();
   std::vector<sizing::SizeEstimate> out_sizes;
   std::vector<Eigen::Vector3d> out_positions;
@@ -246,6 +294,7 @@ absl::Status MergeOverlappingFruits(const LocalizeOptions& options,
     out_tracks.push_back(std::move(merged));
   }
   summary.tracks_merged_by_sphere += merge.merges;
+  summary.tracks_merged_by_one_sphere += merge.merges_by_one_sphere;
   sizes = std::move(out_sizes);
   positions = std::move(out_positions);
   tracks = std::move(out_tracks);
@@ -352,8 +401,10 @@ absl::StatusOr<LocalizeResult> AssembleFruits(const LocalizeOptions& options, As
     }
     // After refinement: the two sides' tracks of a fruit start from their own LiDAR caps; the
     // refined positions, triangulated from the masks, agree better.
-    if (const tracking::SphereMergeOptions merge = options.EffectiveSphereMerge();
-        merge.max_distance_fraction > 0.0 || merge.max_shared_distance_fraction > 0.0) {
+    if (const tracking::SphereMergeOptions merge =
+            options.EffectiveSphereMerge(FrameRateHz(input.views));
+        merge.max_distance_fraction > 0.0 || merge.max_shared_distance_fraction > 0.0 ||
+        merge.one_sphere_reach_fraction > 0.0) {
       ORCHARD_RETURN_IF_ERROR(
           MergeOverlappingFruits(options, merge, input, summary, sizes, positions, kept));
     }

@@ -110,10 +110,16 @@ absl::Status LocalizeOptions::Validate() const {
   return absl::OkStatus();
 }
 
-tracking::SphereMergeOptions LocalizeOptions::EffectiveSphereMerge() const {
+tracking::SphereMergeOptions LocalizeOptions::EffectiveSphereMerge(double frame_rate_hz) const {
   tracking::SphereMergeOptions m = sphere_merge;
   if (m.max_shared_distance_fraction == kAutoSharedDistance) {
     m.max_shared_distance_fraction = segmentation.backend == "builtin" ? 0.6 : 0.4;
+  }
+  if (m.one_sphere_reach_fraction == kAutoOneSphereReach) {
+    // 1 % of slack: a 5 Hz camera's measured rate scatters around 5.
+    const bool fast =
+        count.reference_rate_hz > 0.0 && frame_rate_hz > 1.01 * count.reference_rate_hz;
+    m.one_sphere_reach_fraction = segmentation.backend == "builtin" && fast ? 1.0 : 0.0;
   }
   return m;
 }

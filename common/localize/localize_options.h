@@ -107,6 +107,8 @@ struct PipelineOptions {
 
 // sphere_merge.max_shared_distance_fraction: chosen by the segmentation backend.
 inline constexpr double kAutoSharedDistance = -1.0;
+// sphere_merge.one_sphere_reach_fraction: chosen by the segmentation backend.
+inline constexpr double kAutoOneSphereReach = -1.0;
 // reid.views_per_side: chosen by the segmentation backend.
 inline constexpr int kAutoReidViews = 0;
 
@@ -235,10 +237,21 @@ struct LocalizeOptions {
   // (10 Hz) +5.8 -> +3.3 %, held-out row 401 +12.9 -> +9.8 %; at 5 Hz the late sessions read
   // lower (held-out row 202 08-13 -2.1 -> -3.7 %, season 303 07-19 -4.9 -> -5.8 %). No effect
   // with masks (row 404, season 11 identical at 0.8).
+  // The one-sphere test (`one_sphere_*`, tracking/sphere_merge.h, sizing/one_sphere.h): two
+  // counted tracks sharing frames, nearer than one session-median diameter, are one fruit when
+  // their points fit one sphere of at most 1.25 x the median diameter, with an RMS of at most
+  // 1.2 x the median of the fruits' own fits and half of each track's points on it. The built-in
+  // segmenter's pieces pass; neighbours fit worse (tuning rows 403 and 404, season 11: 54 right
+  // and 1 wrong of 125 pairs). The default, -1, turns it on for the built-in backend with
+  // cameras faster than the count rule's 5 Hz: tuning row 403 (10 Hz) +5.8 -> -0.8 %, 44 -> 34
+  // error events. At 5 Hz it also cut error events (row 404 167 -> 149, season 11 448 -> 429)
+  // but the sessions there undercount and read lower (sums of absolute errors 30.7 -> 32.3 and
+  // 35.4 -> 36.5 points). With masks half its merges were wrong (row 404, season 11).
   tracking::SphereMergeOptions sphere_merge = [] {
     tracking::SphereMergeOptions m;
     m.max_distance_fraction = 0.5;
     m.max_shared_distance_fraction = kAutoSharedDistance;
+    m.one_sphere_reach_fraction = kAutoOneSphereReach;
     return m;
   }();
   // (ours) Between re-identification and the count rule, in a session whose median mask is at
@@ -355,8 +368,9 @@ struct LocalizeOptions {
   } rig;
 
   absl::Status Validate() const;
-  // `sphere_merge` with the automatic shared-frame gate resolved for `segmentation.backend`.
-  tracking::SphereMergeOptions EffectiveSphereMerge() const;
+  // `sphere_merge` with the automatic shared-frame gate and one-sphere reach resolved for
+  // `segmentation.backend` and the session's camera rate (0: unknown, taken as not fast).
+  tracking::SphereMergeOptions EffectiveSphereMerge(double frame_rate_hz = 0.0) const;
   // `reid` with the automatic views per side resolved for `segmentation.backend`.
   tracking::ReidOptions EffectiveReid() const;
 };

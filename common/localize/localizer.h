@@ -67,6 +67,7 @@ struct LocalizeSummary {
   int64_t tracker_pairs_refused_lateral = 0;  // tracking.max_lateral_m
   int64_t tracks_merged_by_reid = 0;
   int64_t tracks_merged_by_sphere = 0;
+  int64_t tracks_merged_by_one_sphere = 0;  // included in tracks_merged_by_sphere
   int64_t tracks_merged_by_fragment = 0;
   int64_t fragment_merges_refused_lateral = 0;  // fragment_merge.max_lateral_m
   int64_t tracks_dropped_by_count_rule = 0;

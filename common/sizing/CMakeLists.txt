@@ -3,6 +3,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common sample_consensus)
 
 add_library(orchard_sizing
   mask_extent.cc
+  one_sphere.cc
   size_estimate.cc
   sizing_options.cc
   sphere_fit.cc)
@@ -12,5 +13,5 @@ target_include_directories(orchard_sizing SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(orchard_sizing
   PUBLIC orchard_geometry orchard_base Eigen3::Eigen absl::status absl::statusor
          ${OpenCV_LIBS}
-  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} absl::strings)
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} absl::strings absl::str_format)
 orchard_warnings(orchard_sizing)

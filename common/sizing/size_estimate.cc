@@ -84,6 +84,7 @@ absl::StatusOr<SizeEstimate> EstimateSize(const std::vector<fusion::Observation>
     estimate.sphere_diameter_m = sphere.diameter_m;
     estimate.sphere_sigma_m = std::max(sphere.diameter_sigma_m, 1e-4);
     estimate.sphere_center_map = sphere.center;
+    estimate.sphere_rms_m = sphere.rms_m;
   }
   const MaskEstimate mask = EstimateFromMasks(observations, camera, options);
   estimate.mask_observations = mask.observations;

@@ -23,6 +23,7 @@ struct SizeEstimate {
   // The two estimates behind the result, for reports.
   std::optional<double> sphere_diameter_m, sphere_sigma_m;
   std::optional<double> mask_diameter_m, mask_sigma_m;
+  std::optional<double> sphere_rms_m;  // the valid fit's RMS radial residual
   int sphere_inliers = 0;
   int mask_observations = 0;
   bool consistent = false;  // both valid and within consistency_sigmas

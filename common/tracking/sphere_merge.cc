@@ -12,10 +12,12 @@
 namespace orchard::tracking {
 namespace {
 
-// Sized tracks whose centres are nearer than `fraction` x the larger diameter.
+// Sized tracks whose centres are nearer than `fraction` x the larger diameter, or than
+// `median_fraction` x the larger of that diameter and `median_m`.
 std::vector<MergeCandidate> CandidatePairs(absl::Span<const Eigen::Vector3d> centers,
                                            absl::Span<const std::optional<double>> diameters,
-                                           double fraction) {
+                                           double fraction, double median_fraction,
+                                           double median_m) {
   std::vector<int> sized;
   double largest = 0.0;
   for (int i = 0; i < static_cast<int>(centers.size()); ++i) {
@@ -23,8 +25,10 @@ std::vector<MergeCandidate> CandidatePairs(absl::Span<const Eigen::Vector3d> cen
     sized.push_back(i);
     largest = std::max(largest, *diameters[i]);
   }
-  return NearPairs(centers, std::move(sized), fraction * largest, [&](int a, int b, double d) {
-    return d < fraction * std::max(*diameters[a], *diameters[b]);
+  const double reach = std::max(fraction, median_fraction) * std::max(largest, median_m);
+  return NearPairs(centers, std::move(sized), reach, [&](int a, int b, double d) {
+    const double larger = std::max(*diameters[a], *diameters[b]);
+    return d < fraction * larger || d < median_fraction * std::max(larger, median_m);
   });
 }
 
@@ -60,6 +64,19 @@ absl::Status SphereMergeOptions::Validate() const {
   if (!(diameter_floor >= 0.0 && diameter_floor <= 1.0)) {
     return absl::InvalidArgumentError("sphere merge diameter_floor must be in [0, 1]");
   }
+  if (!(one_sphere_reach_fraction >= 0.0 && one_sphere_reach_fraction <= 2.0)) {
+    return absl::InvalidArgumentError("sphere merge one_sphere_reach_fraction must be in [0, 2]");
+  }
+  if (!(one_sphere_max_diameter_ratio > 0.0)) {
+    return absl::InvalidArgumentError("sphere merge one_sphere_max_diameter_ratio must be > 0");
+  }
+  if (!(one_sphere_min_inlier_fraction >= 0.0 && one_sphere_min_inlier_fraction <= 1.0)) {
+    return absl::InvalidArgumentError(
+        "sphere merge one_sphere_min_inlier_fraction must be in [0, 1]");
+  }
+  if (!(one_sphere_max_rms_ratio > 0.0)) {
+    return absl::InvalidArgumentError("sphere merge one_sphere_max_rms_ratio must be > 0");
+  }
   if (!(max_shared_span_fraction > 0.0)) {
     return absl::InvalidArgumentError("sphere merge max_shared_span_fraction must be > 0");
   }
@@ -69,7 +86,7 @@ absl::Status SphereMergeOptions::Validate() const {
 absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
     absl::Span<const Track> tracks, absl::Span<const Eigen::Vector3d> centers,
     absl::Span<const std::optional<double>> diameters_m, double focal_px,
-    const SphereMergeOptions& options) {
+    const SphereMergeOptions& options, const OneSphereTest& one_sphere) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (!(focal_px > 0.0))
     return absl::InvalidArgumentError("sphere merge: focal length must be > 0");
@@ -92,6 +109,15 @@ absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
     }
     diameters_m = floored;
   }
+  double median_m = 0.0;
+  if (options.one_sphere_reach_fraction > 0.0 && one_sphere) {
+    std::vector<double> sized;
+    for (const std::optional<double>& d : diameters_m) {
+      if (d && *d > 0.0) sized.push_back(*d);
+    }
+    median_m = DiameterFloor(std::move(sized), 1.0);
+  }
+  const double one_sphere_reach = median_m > 0.0 ? options.one_sphere_reach_fraction : 0.0;
   const int n = static_cast<int>(tracks.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -101,17 +127,23 @@ absl::StatusOr<SphereMergeResult> GroupOverlappingFruits(
   SphereMergeResult result;
   const double reach =
       std::max(options.max_distance_fraction, options.max_shared_distance_fraction);
-  if (reach > 0.0) {
-    for (const MergeCandidate& c : CandidatePairs(centers, diameters_m, reach)) {
+  if (reach > 0.0 || one_sphere_reach > 0.0) {
+    for (const MergeCandidate& c :
+         CandidatePairs(centers, diameters_m, reach, one_sphere_reach, median_m)) {
       const int ra = MergeRoot(parent, c.a), rb = MergeRoot(parent, c.b);
       if (ra == rb) continue;
       const double diameter = std::max(*diameters_m[c.a], *diameters_m[c.b]);
       const bool disjoint = DisjointFrames(frames[ra], frames[rb]);
-      const bool allowed =
-          disjoint ? c.distance < options.max_distance_fraction * diameter
-                   : c.distance < options.max_shared_distance_fraction * diameter &&
-                         CompactInSharedFrames(tracks[c.a], tracks[c.b], focal_px,
-                                               options.max_shared_span_fraction * diameter);
+      bool allowed = disjoint
+                         ? c.distance < options.max_distance_fraction * diameter
+                         : c.distance < options.max_shared_distance_fraction * diameter &&
+                               CompactInSharedFrames(tracks[c.a], tracks[c.b], focal_px,
+                                                     options.max_shared_span_fraction * diameter);
+      if (!allowed && !disjoint && c.distance < one_sphere_reach * std::max(diameter, median_m) &&
+          one_sphere(c.a, c.b, median_m)) {
+        allowed = true;
+        ++result.merges_by_one_sphere;
+      }
       if (!allowed) {
         if (!disjoint && c.distance < options.max_distance_fraction * diameter) {
           ++result.merges_blocked_by_frames;

@@ -146,6 +146,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"more_visible_frames", s.more_visible_frames},
           {"tracker_pairs_refused_lateral", s.tracker_pairs_refused_lateral},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
+          {"tracks_merged_by_one_sphere", s.tracks_merged_by_one_sphere},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},
           {"fragment_merges_refused_lateral", s.fragment_merges_refused_lateral},
           {"fruits", s.fruits},

@@ -6,7 +6,7 @@
 # Prints per session: job wall time, bag duration, per-stage seconds, peak RSS of orchardd,
 # then the eval table. Set KEEP=DIR to keep the export and eval JSON in DIR, TREES=FILE to
 # import a tree layout (e.g. SIM_DIR/trees_latlon.csv) before the uploads, KEEP_DB=1 to keep
-# the SQLite database (fruits with their observations) in KEEP too.
+# the SQLite database (fruits with their observations) in KEEP too. KEEP also gets orchardd's log.
 set -euo pipefail
 build="$(cd "$1" && pwd)"; shift
 sim="$(cd "$1" && pwd)"; shift
@@ -64,5 +64,6 @@ if [ -n "${KEEP:-}" ]; then
   cp "$work/export.json" "$KEEP/"
   "$bin/orchard" --json eval --truth "$sim/ground_truth.json" --export "$work/export.json" >"$KEEP/eval.json"
   cp "$work"/*.job.json "$KEEP/" 2>/dev/null || true
+  cp "$work/log" "$KEEP/orchardd.log"
   if [ -n "${KEEP_DB:-}" ]; then cp "$work/data"/orchard.db* "$KEEP/"; fi
 fi

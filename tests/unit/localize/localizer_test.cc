@@ -476,6 +476,25 @@ TEST(OptionsTableTest, AppliesDottedAndNestedKeys) {
   EXPECT_EQ(back["reid.prune_by_bounds"], true);
 }
 
+TEST(OptionsTableTest, OneSphereMergeFollowsTheBackendAndCameraRateUnlessSet) {
+  LocalizeOptions o;
+  EXPECT_EQ(OptionsToJson(o)["sphere_merge.one_sphere_reach_fraction"], kAutoOneSphereReach);
+  o.segmentation.backend = "builtin";
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge(10.0).one_sphere_reach_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge(5.02).one_sphere_reach_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge().one_sphere_reach_fraction, 0.0);
+  o.segmentation.backend = "masks";
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge(10.0).one_sphere_reach_fraction, 0.0);
+  ASSERT_TRUE(ApplyOptionsJson({{"sphere_merge.one_sphere_reach_fraction", 0.8},
+                                {"sphere_merge.one_sphere_max_rms_ratio", 1.5}},
+                               &o)
+                  .ok());
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge(5.0).one_sphere_reach_fraction, 0.8);
+  EXPECT_DOUBLE_EQ(o.EffectiveSphereMerge(5.0).one_sphere_max_rms_ratio, 1.5);
+  EXPECT_EQ(ApplyOptionsJson({{"sphere_merge.one_sphere_min_inlier_fraction", 1.5}}, &o).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(OptionsTableTest, SharedFrameMergeFollowsTheBackendUnlessSet) {
   LocalizeOptions o;
   EXPECT_EQ(OptionsToJson(o)["sphere_merge.max_shared_distance_fraction"], kAutoSharedDistance);

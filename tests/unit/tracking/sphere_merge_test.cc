@@ -126,6 +126,58 @@ TEST(SphereMergeTest, DiameterFloorJoinsPiecesSizedFromTheirPart) {
   EXPECT_FALSE(options.Validate().ok());
 }
 
+TEST(SphereMergeTest, TheOneSphereTestJoinsTracksSharingFramesWithinItsReach) {
+  Scene scene;
+  // 0 and 1: pieces of one 6 cm fruit, sized 4 cm, 4 cm apart in the same frames, masks
+  // 60 px apart (too wide for the span rule); 2: a neighbour 5 cm from 0, sharing frames too;
+  // 3: 8 cm from 0, beyond one median diameter; 4-6: whole fruit of 6 cm set the median.
+  scene.Add(WithMask(TrackOver(1, 0, 6), {100, 100, 20, 30}, 1.0), {0.0, 0.0, 0.0}, 0.04);
+  scene.Add(WithMask(TrackOver(2, 0, 6), {160, 100, 20, 30}, 1.0), {0.04, 0.0, 0.0}, 0.04);
+  scene.Add(WithMask(TrackOver(3, 0, 6), {100, 160, 30, 30}, 1.0), {0.0, 0.05, 0.0}, 0.06);
+  scene.Add(WithMask(TrackOver(4, 0, 6), {100, 40, 30, 30}, 1.0), {0.0, -0.08, 0.0}, 0.06);
+  for (int k = 0; k < 3; ++k) {
+    scene.Add(TrackOver(5 + k, 0, 6), {1.0 + k, 0.0, 0.0}, 0.06);
+  }
+  std::vector<std::pair<int, int>> asked;
+  double median_seen = 0.0;
+  const OneSphereTest pieces_only = [&](int a, int b, double median_m) {
+    asked.emplace_back(std::min(a, b), std::max(a, b));
+    median_seen = median_m;
+    return std::min(a, b) == 0 && std::max(a, b) == 1;
+  };
+  SphereMergeOptions options;
+  options.max_distance_fraction = 0.5;
+  options.max_shared_distance_fraction = 0.6;
+  absl::StatusOr<SphereMergeResult> result = GroupOverlappingFruits(
+      scene.tracks, scene.centers, scene.diameters, kFocal, options, pieces_only);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->merges, 0);  // off by default
+  EXPECT_TRUE(asked.empty());
+
+  options.one_sphere_reach_fraction = 1.0;
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options,
+                                  pieces_only);
+  ASSERT_TRUE(result.ok()) << result.status();
+  const std::vector<std::vector<int>> expected = {{0, 1}, {2}, {3}, {4}, {5}, {6}};
+  EXPECT_EQ(result->groups, expected);
+  EXPECT_EQ(result->merges_by_one_sphere, 1);
+  EXPECT_EQ(result->merges_with_shared_frames, 1);
+  EXPECT_DOUBLE_EQ(median_seen, 0.06);
+  // Asked about the pairs within 6 cm only: 0-1 (4 cm), 0-2 (5 cm), 1-2 (6.4 cm: no).
+  EXPECT_EQ(asked, (std::vector<std::pair<int, int>>{{0, 1}, {0, 2}}));
+
+  // Without a test, nothing merges by it.
+  result = GroupOverlappingFruits(scene.tracks, scene.centers, scene.diameters, kFocal, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->merges, 0);
+
+  options.one_sphere_reach_fraction = 2.5;
+  EXPECT_FALSE(options.Validate().ok());
+  options.one_sphere_reach_fraction = 1.0;
+  options.one_sphere_max_rms_ratio = 0.0;
+  EXPECT_FALSE(options.Validate().ok());
+}
+
 TEST(SphereMergeTest, RejectsBadInput) {
   Scene scene;
   scene.Add(TrackOver(1, 0, 1), {0.0, 0.0, 0.0}, 0.05);
