@@ -173,7 +173,15 @@ struct Score {
   int fp_piece = 0;     // ... of those, on a fruit that another detection matched
   double ms = 0.0;
   double leaf_hue = 0.0;
+  // Of each true positive: its area over the fruit's visible area, and its share off the fruit.
+  std::vector<double> area_ratio, outside;
 };
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
 
 int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& options, int min_px,
          const std::string& dump, const std::string& features_path, const std::string& misses_path,
@@ -266,14 +274,23 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
     std::sort(pairs.rbegin(), pairs.rend());
     std::vector<int> matched_det(found->size(), 0);  // 0 none, 1 tp, 2 ignored
     std::map<int, bool> matched_fruit;
+    std::vector<std::pair<double, double>> matched_shape;  // (area ratio, outside) per tp
     for (const auto& [iou, d, fruit] : pairs) {
       if (matched_det[d] || matched_fruit[fruit]) continue;
       matched_fruit[fruit] = true;
       matched_det[d] = eligible[fruit] ? 1 : 2;
+      if (!eligible[fruit]) continue;
+      const double area = (*found)[d].area_px, truth = true_area[fruit];
+      const double inter = iou * (area + truth) / (1.0 + iou);
+      matched_shape.emplace_back(area / truth, (area - inter) / area);
     }
     const std::string date = fs::path(stem).filename().string().substr(0, 10);
     Score& score = scores[date];
     ++score.frames;
+    for (const auto& [ratio, off] : matched_shape) {
+      score.area_ratio.push_back(ratio);
+      score.outside.push_back(off);
+    }
     score.ms += ms;
     cv::Mat hsv;
     cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
@@ -395,14 +412,18 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       }
     }
   }
-  std::printf("%-10s %6s %5s %5s %7s %6s %5s %5s %9s %7s %8s %8s\n", "date", "frames", "tp", "fp",
-              "fp_frt", "piece", "fn", "ign", "precision", "recall", "cpu_ms", "leaf_hue");
+  std::printf("%-10s %6s %5s %5s %7s %6s %5s %5s %9s %7s %8s %8s %6s %6s\n", "date", "frames",
+              "tp", "fp", "fp_frt", "piece", "fn", "ign", "precision", "recall", "cpu_ms",
+              "leaf_hue", "area", "off");
   for (const auto& [date, s] : scores) {
-    std::printf("%-10s %6d %5d %5d %7d %6d %5d %5d %9.3f %7.3f %8.1f %8.1f\n", date.c_str(),
-                s.frames, s.tp, s.fp, s.fp_on_fruit, s.fp_piece, s.fn, s.ignored,
+    std::printf("%-10s %6d %5d %5d %7d %6d %5d %5d %9.3f %7.3f %8.1f %8.1f %6.2f %6.2f\n",
+                date.c_str(), s.frames, s.tp, s.fp, s.fp_on_fruit, s.fp_piece, s.fn, s.ignored,
                 s.tp / std::max(1.0, 1.0 * s.tp + s.fp), s.tp / std::max(1.0, 1.0 * s.tp + s.fn),
-                s.ms / std::max(1, s.frames), s.leaf_hue / std::max(1, s.frames));
+                s.ms / std::max(1, s.frames), s.leaf_hue / std::max(1, s.frames),
+                Median(s.area_ratio), Median(s.outside));
   }
+  std::printf("area: median area of a true positive over its fruit's visible area; off: median "
+              "share of it off the fruit\n");
   return 0;
 }
 
