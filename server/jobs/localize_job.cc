@@ -390,6 +390,13 @@ absl::Status RunLocalizeJob(JobContext& ctx, const LocalizeJobConfig& config) {
     };
     LocalizeSink sink(localizer.get(), config.calibration, on_frame);
     sink_ptr = &sink;
+    // 10 s of a 10 Hz LiDAR: where the camera stops, cancellation, shutdown and the time limit
+    // still apply during the stream.
+    constexpr int64_t kScansPerCheckpoint = 100;
+    int64_t scans = 0;
+    sink.set_on_scan([&](double) -> absl::Status {
+      return ++scans % kScansPerCheckpoint == 0 ? ctx.CheckPoint() : absl::OkStatus();
+    });
     bag::StreamOptions stream_options;
     stream_options.require_masks = pass_options.segmentation.backend == "masks";
     stream_options.poses_from_lidar = pass_options.odometry_source == "lidar";

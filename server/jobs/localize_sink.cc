@@ -148,7 +148,9 @@ absl::Status LocalizeSink::OnScan(fusion::LidarScan scan) {
       ORCHARD_RETURN_IF_ERROR(ResolveRig(scan.stamp_s));
     }
   }
-  return localizer_->AddScan(std::move(scan));
+  const double stamp = scan.stamp_s;
+  ORCHARD_RETURN_IF_ERROR(localizer_->AddScan(std::move(scan)));
+  return on_scan_ ? on_scan_(stamp) : absl::OkStatus();
 }
 
 absl::Status LocalizeSink::OnFrame(fusion::CameraFrame frame) {

@@ -31,6 +31,12 @@ class LocalizeSink : public bag::SensorSink {
                std::optional<geometry::RigCalibration> fallback,
                std::function<absl::Status(double stamp_s)> on_frame, RigFrames frames = {});
 
+  // Called after each delivered scan (its error stops): a stretch of the bag without images
+  // still reaches checkpoints.
+  void set_on_scan(std::function<absl::Status(double stamp_s)> on_scan) {
+    on_scan_ = std::move(on_scan);
+  }
+
   absl::Status OnCameraModel(const geometry::CameraModel& camera, double stamp_s) override;
   absl::Status OnStaticTransform(const std::string& parent, const std::string& child,
                                  const geometry::Pose& parent_from_child) override;
@@ -61,6 +67,7 @@ class LocalizeSink : public bag::SensorSink {
   localize::SessionLocalizer* localizer_;
   std::optional<geometry::RigCalibration> fallback_;
   std::function<absl::Status(double)> on_frame_;
+  std::function<absl::Status(double)> on_scan_;
   RigFrames frames_;
   std::optional<geometry::CameraModel> camera_;
   std::map<std::pair<std::string, std::string>, geometry::Pose> transforms_;  // parent_from_child

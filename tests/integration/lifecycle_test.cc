@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "client/cli/sha256_file.h"
 #include "tests/integration/cli_runner.h"
@@ -86,6 +87,37 @@ TEST_F(SlowJobTest, CancelStopsARunningJob) {
   const auto job = nlohmann::json::parse(watch.out);
   EXPECT_EQ(job["state"], "cancelled");
   EXPECT_THAT(watch.err, ::testing::HasSubstr("orchard: error: job " + created.job()));
+}
+
+// Stages that sleep 3 s at their start, so a test can act while a job's stream is about to run.
+class LongStageTest : public SlowJobTest {
+ protected:
+  std::vector<std::string> ServerArgs() const override { return {"--job-stage-delay-ms", "3000"}; }
+};
+
+// The camera stopped after the first image: 200 scans follow with one more image. The stream's
+// scans reach checkpoints too, so a cancel stops the job during the stream, not after it.
+TEST_F(LongStageTest, ACancelDuringAStretchOfScansWithoutImagesStopsTheStream) {
+  TestBagOptions options;
+  options.duration_s = 20.0;
+  options.camera_hz = 0.1;
+  const v1::CreateSessionResponse created = StartSession("scans", MakeBag("scans.bag", options));
+  ASSERT_FALSE(created.job().empty());
+  bool streaming = false;
+  for (int i = 0; i < 1200 && !streaming; ++i) {
+    v1::Job job;
+    ASSERT_TRUE(api_->GetJob(created.job(), &job).ok());
+    ASSERT_FALSE(job.state() == v1::JOB_STATE_SUCCEEDED || job.state() == v1::JOB_STATE_FAILED);
+    streaming = job.progress().stage() == "stream";
+    if (!streaming) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(streaming);
+  const CliResult cancel = RunCliAgainst(*server_, {"--json", "jobs", "cancel", created.job()});
+  ASSERT_EQ(cancel.exit_code, 0) << Describe(cancel);
+  auto job = api_->WaitForJob(created.job(), std::chrono::seconds(120));
+  ASSERT_TRUE(job.ok()) << job.status();
+  EXPECT_EQ(job->state(), v1::JOB_STATE_CANCELLED);
+  EXPECT_THAT(job->error().message(), ::testing::HasSubstr("during stage 'stream'"));
 }
 
 // Slow jobs under a time limit shorter than them: each fails naming the limit, its session is
