@@ -70,7 +70,13 @@ std::vector<std::vector<int>> ClusterCells(const std::vector<Eigen::Vector3f>& p
   }
   absl::flat_hash_map<uint64_t, bool> visited;
   std::vector<std::vector<int>> clusters;
-  for (const auto& [seed, unused] : cells) {
+  // Seeds in key order and members in point order: the same clusters, in the same order, in
+  // every process (the map's iteration order is seeded per process).
+  std::vector<uint64_t> seeds;
+  seeds.reserve(cells.size());
+  for (const auto& [key, unused] : cells) seeds.push_back(key);
+  std::sort(seeds.begin(), seeds.end());
+  for (const uint64_t seed : seeds) {
     if (visited[seed]) continue;
     visited[seed] = true;
     std::vector<uint64_t> stack = {seed};
@@ -91,6 +97,7 @@ std::vector<std::vector<int>> ClusterCells(const std::vector<Eigen::Vector3f>& p
         }
       }
     }
+    std::sort(members.begin(), members.end());
     clusters.push_back(std::move(members));
   }
   return clusters;
