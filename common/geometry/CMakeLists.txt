@@ -8,7 +8,7 @@ add_library(orchard_geometry
   yaml_subset.cc)
 target_include_directories(orchard_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(orchard_geometry PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
-  PRIVATE absl::str_format)
+  PRIVATE absl::str_format orchard_base)
 orchard_warnings(orchard_geometry)
 
 add_executable(orchard_geometry_test

@@ -7,15 +7,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "common/base/median.h"
 
 namespace orchard::geometry {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 double Extent(const std::vector<Eigen::Vector2d>& points) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -119,7 +114,7 @@ absl::StatusOr<Georeference> FitGeoreference(const std::vector<GeoFixPair>& pair
     for (int i = 0; i < n; ++i) residual[i] = (enu_from_map_2d * map_xy[i] - enu_xy[i]).norm();
     std::vector<double> inlier_residuals;
     for (int i : inliers) inlier_residuals.push_back(residual[i]);
-    const double sigma = std::max(options.min_sigma_m, 1.4826 * Median(inlier_residuals));
+    const double sigma = std::max(options.min_sigma_m, 1.4826 * UpperMedian(inlier_residuals));
     std::vector<int> next;
     for (int i = 0; i < n; ++i) {
       if (residual[i] <= options.outlier_sigmas * sigma) next.push_back(i);
@@ -142,7 +137,8 @@ absl::StatusOr<Georeference> FitGeoreference(const std::vector<GeoFixPair>& pair
   g.rms_m = std::sqrt(sum / std::max(1, g.inliers));
   const Georeference placed = Georeference::FromYawShift(
       g.plane.origin(), std::atan2(enu_from_map_2d.linear()(1, 0), enu_from_map_2d.linear()(0, 0)),
-      {enu_from_map_2d.translation().x(), enu_from_map_2d.translation().y(), Median(inlier_dz)});
+      {enu_from_map_2d.translation().x(), enu_from_map_2d.translation().y(),
+       UpperMedian(inlier_dz)});
   g.yaw_rad = placed.yaw_rad;
   g.enu_from_map = placed.enu_from_map;
   return g;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "common/base/median.h"
 #include "common/base/status_macros.h"
 #include "localize/tree_step.h"
 #include "refinement/reprojection_refinement.h"
@@ -251,11 +252,7 @@ absl::Status MergeOverlappingFruits(const LocalizeOptions& options,
     if (size.sphere_rms_m) rms.push_back(*size.sphere_rms_m);
   }
   constexpr size_t kLeastFits = 5;
-  double median_rms_m = 0.0;
-  if (rms.size() >= kLeastFits) {
-    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-    median_rms_m = rms[rms.size() / 2];
-  }
+  const double median_rms_m = rms.size() >= kLeastFits ? UpperMedian(std::move(rms)) : 0.0;
   const tracking::OneSphereTest one_sphere = [&](int a, int b, double median_m) {
     return OnOneSphere(tracks[a], tracks[b], median_m, median_rms_m, options.sizing, merge_options);
   };

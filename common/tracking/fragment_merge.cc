@@ -9,16 +9,11 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "common/base/median.h"
 #include "tracking/merge_groups.h"
 
 namespace orchard::tracking {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Pairs within `reach` with at least one fragment; tracks without a centre take no part.
 std::vector<MergeCandidate> CandidatePairs(absl::Span<const std::optional<Eigen::Vector3d>> centers,
@@ -114,7 +109,7 @@ double MedianMaskDiameterPx(absl::Span<const Track> tracks) {
       d.push_back(EquivalentDiameterPx(o));
     }
   }
-  return Median(std::move(d));
+  return UpperMedian(std::move(d));
 }
 
 double MedianApparentDiameterM(absl::Span<const Track> tracks, double fx) {
@@ -125,7 +120,7 @@ double MedianApparentDiameterM(absl::Span<const Track> tracks, double fx) {
       if (o.depth_m > 0.0) d.push_back(EquivalentDiameterPx(o) * o.depth_m / fx);
     }
   }
-  return Median(std::move(d));
+  return UpperMedian(std::move(d));
 }
 
 bool FragmentMergeActive(absl::Span<const Track> tracks, const FragmentMergeOptions& options) {

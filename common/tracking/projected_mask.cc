@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "common/base/median.h"
+
 namespace orchard::tracking {
 namespace {
 
@@ -34,12 +36,6 @@ FieldOfView FieldOfViewOf(const geometry::CameraModel& camera, double margin) {
   fov.max_abs_x *= margin;
   fov.max_abs_y *= margin;
   return fov;
-}
-
-double Median(std::vector<double> values) {
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 cv::Point Shifted(const cv::Point2f& p, const cv::Point& origin) {
@@ -102,7 +98,7 @@ ProjectedMask ProjectFootprint(const geometry::CameraModel& camera,
 
   std::vector<cv::Point2f> hull;
   cv::convexHull(pixels, hull);
-  const double median_depth = Median(depths);
+  const double median_depth = UpperMedian(depths);
   double spacing_m = options.point_spacing_m;
   if (spacing_m == 0.0 && pixels.size() >= 3) {
     const double hull_area_px = cv::contourArea(hull);

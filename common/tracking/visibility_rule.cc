@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "common/base/median.h"
+
 namespace orchard::tracking {
 namespace {
 
@@ -70,10 +72,7 @@ int WellSeenObservations(const Track& track, double diameter_m, double fx, doubl
 }
 
 double DiameterFloor(std::vector<double> diameters_m, double fraction) {
-  if (diameters_m.empty()) return 0.0;
-  const auto middle = diameters_m.begin() + diameters_m.size() / 2;
-  std::nth_element(diameters_m.begin(), middle, diameters_m.end());
-  return fraction * *middle;
+  return fraction * UpperMedian(std::move(diameters_m));
 }
 
 }  // namespace orchard::tracking

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "camera_renderer.h"
+#include "common/base/median.h"
 #include "default_rig.h"
 #include "knobs.h"
 #include "lighting.h"
@@ -176,12 +177,6 @@ struct Score {
   // Of each true positive: its area over the fruit's visible area, and its share off the fruit.
   std::vector<double> area_ratio, outside;
 };
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& options, int min_px,
          const std::string& dump, const std::string& features_path, const std::string& misses_path,
@@ -412,18 +407,19 @@ int Eval(const std::string& dir, const orchard::segmentation::SegmenterOptions& 
       }
     }
   }
-  std::printf("%-10s %6s %5s %5s %7s %6s %5s %5s %9s %7s %8s %8s %6s %6s\n", "date", "frames",
-              "tp", "fp", "fp_frt", "piece", "fn", "ign", "precision", "recall", "cpu_ms",
-              "leaf_hue", "area", "off");
+  std::printf("%-10s %6s %5s %5s %7s %6s %5s %5s %9s %7s %8s %8s %6s %6s\n", "date", "frames", "tp",
+              "fp", "fp_frt", "piece", "fn", "ign", "precision", "recall", "cpu_ms", "leaf_hue",
+              "area", "off");
   for (const auto& [date, s] : scores) {
     std::printf("%-10s %6d %5d %5d %7d %6d %5d %5d %9.3f %7.3f %8.1f %8.1f %6.2f %6.2f\n",
                 date.c_str(), s.frames, s.tp, s.fp, s.fp_on_fruit, s.fp_piece, s.fn, s.ignored,
                 s.tp / std::max(1.0, 1.0 * s.tp + s.fp), s.tp / std::max(1.0, 1.0 * s.tp + s.fn),
                 s.ms / std::max(1, s.frames), s.leaf_hue / std::max(1, s.frames),
-                Median(s.area_ratio), Median(s.outside));
+                orchard::UpperMedian(s.area_ratio), orchard::UpperMedian(s.outside));
   }
-  std::printf("area: median area of a true positive over its fruit's visible area; off: median "
-              "share of it off the fruit\n");
+  std::printf(
+      "area: median area of a true positive over its fruit's visible area; off: median "
+      "share of it off the fruit\n");
   return 0;
 }
 
