@@ -179,6 +179,7 @@ absl::StatusOr<std::vector<tracking::Track>> CountAndMerge(const LocalizeOptions
         tracking::CountSplit split,
         tracking::ApplyCountRule(std::move(tracks), count_options, count_rate));
     summary.tracks_dropped_by_count_rule += static_cast<int64_t>(split.dropped.size());
+    summary.tracks_counted_isolated += split.report.isolated;
     tracks = std::move(split.counted);
     return absl::OkStatus();
   };

@@ -194,6 +194,18 @@ struct LocalizeOptions {
     // (ours) Where the fragment merge below runs: a track of runs of any length counts when seen
     // in more than 3 frames in all (METHOD.md's number, the simulator's observability rule).
     c.min_total_frames = 3;
+    // (ours) Everywhere: a track seen in more than 3 frames in all (scaled: > 7 at 10 Hz) counts
+    // when no counted track lies within 6 cm (about a fruit's diameter). At the rig's 10 Hz the
+    // fragment merge does not run (fragment_merge.fast_camera_max_session_mask_px), and the
+    // fruit that a segmenter loses every few frames was seen in 8-18 frames in runs of 4-5.
+    // Tuning row 403 at 10 Hz, four sessions, 07-04 / 07-19 / 08-13 (06-12 unchanged): masks
+    // -3.0 / -2.9 / +3.6 % -> +0.9 / +2.0 / +4.2 % (misses 14 / 13 / 4 -> 7 / 6 / 3); built-in
+    // -14.3 / -5.9 / +6.8 % -> -10.8 / -1.5 / +10.4 %. 8 cm read the same sums of absolute
+    // errors with one more error event; more than 2 frames read worse. At 5 Hz it counts
+    // nothing more: where the fragment merge runs, min_total_frames already counts these.
+    // `--param count.isolated_min_total_frames=0` turns it off.
+    c.isolated_min_total_frames = 3;
+    c.isolated_min_distance_m = 0.06;
     return c;
   }();
   refinement::RefineOptions refinement;

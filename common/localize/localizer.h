@@ -71,6 +71,7 @@ struct LocalizeSummary {
   int64_t tracks_merged_by_fragment = 0;
   int64_t fragment_merges_refused_lateral = 0;  // fragment_merge.max_lateral_m
   int64_t tracks_dropped_by_count_rule = 0;
+  int64_t tracks_counted_isolated = 0;       // count.isolated_*: not included in the dropped ones
   int64_t tracks_dropped_by_visibility = 0;  // never seen well (pipeline visibility rule)
   double median_mask_px = 0.0;               // median equivalent diameter of the masks
   double median_apparent_diameter_m = 0.0;   // the same at the masks' depths, metres

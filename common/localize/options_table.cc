@@ -171,6 +171,8 @@ std::vector<OptionRef> OptionRefs(LocalizeOptions& o) {
       {"count.min_total_frames", &o.count.min_total_frames},
       {"count.max_gap_frames", &o.count.max_gap_frames},
       {"count.filled_gap_frames", &o.count.filled_gap_frames},
+      {"count.isolated_min_total_frames", &o.count.isolated_min_total_frames},
+      {"count.isolated_min_distance_m", &o.count.isolated_min_distance_m},
       {"count.reference_rate_hz", &o.count.reference_rate_hz},
       {"count.reference_speed_mps", &o.count.reference_speed_mps},
       {"refinement.enabled", &o.refinement.enabled},

@@ -23,6 +23,12 @@
 // - `filled_gap_frames` (ours, 0: off): a gap of at most this many frames between two of a
 //   track's observations is the detector's miss, and its frames count as seen, in the run and
 //   in the total.
+// - `isolated_min_total_frames` with `isolated_min_distance_m` (ours, 0: off): a track that fails
+//   the rule but is seen in more than this many frames in all (scaled with the rate as the run)
+//   counts when no counted track's mean point centroid lies within that distance of its own. A
+//   segmenter that loses a fruit every few frames leaves it many frames in short runs; a track
+//   beside a counted one is more likely that fruit's piece than another fruit. Candidates are
+//   taken by frames seen, most first, and each one counted keeps the next ones away.
 
 #include <vector>
 
@@ -42,6 +48,8 @@ struct CountRuleOptions {
   double reference_speed_mps = 0.0;
   int min_total_frames = 0;
   int filled_gap_frames = 0;
+  int isolated_min_total_frames = 0;
+  double isolated_min_distance_m = 0.0;
 
   absl::Status Validate() const;
 };
@@ -54,12 +62,14 @@ double CountRate(const CountRuleOptions& options, double frame_rate_hz, double s
 int RequiredRun(const CountRuleOptions& options, double frame_rate_hz);
 // The frames in all a track must exceed (when min_total_frames > 0), scaled the same way.
 int RequiredTotal(const CountRuleOptions& options, double frame_rate_hz);
+// The frames in all an isolated track must exceed (when isolated_min_total_frames > 0).
+int RequiredIsolatedTotal(const CountRuleOptions& options, double frame_rate_hz);
 
 bool PassesCountRule(const Track& track, const CountRuleOptions& options = {},
                      double frame_rate_hz = 0.0);
 
 struct CountSplit {
-  std::vector<Track> counted;  // input order kept
+  std::vector<Track> counted;  // input order kept, then the isolated tracks counted
   std::vector<Track> dropped;
   CountRuleReport report;
 };

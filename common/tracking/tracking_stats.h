@@ -36,8 +36,9 @@ struct TrackerStats {
 
 struct CountRuleReport {
   int64_t tracks_in = 0;
-  int64_t counted = 0;
+  int64_t counted = 0;  // isolated ones included
   int64_t dropped = 0;
+  int64_t isolated = 0;  // counted by CountRuleOptions::isolated_min_total_frames
 };
 
 struct ReidReport {

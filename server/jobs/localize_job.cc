@@ -147,6 +147,7 @@ nlohmann::json SummaryJson(const localize::LocalizeSummary& s) {
           {"tracker_pairs_refused_lateral", s.tracker_pairs_refused_lateral},
           {"tracks_merged_by_sphere", s.tracks_merged_by_sphere},
           {"tracks_merged_by_one_sphere", s.tracks_merged_by_one_sphere},
+          {"tracks_counted_isolated", s.tracks_counted_isolated},
           {"tracks_merged_by_fragment", s.tracks_merged_by_fragment},
           {"fragment_merges_refused_lateral", s.fragment_merges_refused_lateral},
           {"fruits", s.fruits},

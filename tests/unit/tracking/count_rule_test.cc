@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+
 namespace orchard::tracking {
 namespace {
 
@@ -12,6 +14,16 @@ Track TrackWithFrames(int64_t id, const std::vector<int64_t>& frames) {
     fusion::Observation o;
     o.frame = f;
     track.observations.push_back(o);
+  }
+  return track;
+}
+
+// A track whose observations' LiDAR centroids all lie at `at`.
+Track TrackAt(int64_t id, const std::vector<int64_t>& frames, const Eigen::Vector3d& at) {
+  Track track = TrackWithFrames(id, frames);
+  for (fusion::Observation& o : track.observations) {
+    o.points_map = {at.cast<float>()};
+    o.centroid_map = at;
   }
   return track;
 }
@@ -176,6 +188,49 @@ TEST(CountRuleTest, SplitKeepsOrderAndReports) {
   CountRuleOptions bad;
   bad.min_consecutive_frames = -1;
   EXPECT_FALSE(ApplyCountRule({}, bad).ok());
+}
+
+TEST(CountRuleTest, IsolatedTracksSeenOftenCountWhereNoCountedTrackIs) {
+  CountRuleOptions options;
+  options.min_consecutive_frames = 2;
+  options.reference_rate_hz = 5.0;
+  options.isolated_min_total_frames = 3;
+  options.isolated_min_distance_m = 0.06;
+  EXPECT_EQ(RequiredIsolatedTotal(options, 10.0), 7);
+  EXPECT_EQ(RequiredIsolatedTotal(options, 5.0), 3);
+  const std::vector<int64_t> eight_in_runs_of_four = {1, 2, 3, 4, 6, 7, 8, 9};
+  std::vector<Track> tracks;
+  tracks.push_back(TrackAt(1, {20, 21, 22, 23, 24, 25, 26}, {0, 0, 0}));  // counted: a run of 7
+  tracks.push_back(TrackAt(2, eight_in_runs_of_four, {0.04, 0, 0}));      // beside track 1
+  tracks.push_back(TrackAt(3, eight_in_runs_of_four, {0.50, 0, 0}));      // alone: counted
+  tracks.push_back(TrackAt(4, {1, 2, 3, 4, 6, 7, 8}, {1.00, 0, 0}));      // alone, 7 frames
+  // Two pieces of one fruit, both alone: the one seen more counts, and keeps the other away.
+  tracks.push_back(TrackAt(5, eight_in_runs_of_four, {2.00, 0, 0}));
+  tracks.push_back(TrackAt(6, {1, 2, 3, 4, 6, 7, 8, 9, 11}, {2.03, 0, 0}));
+  tracks.push_back(TrackWithFrames(7, eight_in_runs_of_four));  // no points: no position
+  absl::StatusOr<CountSplit> split = ApplyCountRule(tracks, options, 10.0);
+  ASSERT_TRUE(split.ok());
+  std::vector<int64_t> counted;
+  for (const Track& t : split->counted) counted.push_back(t.id);
+  EXPECT_EQ(counted, (std::vector<int64_t>{1, 3, 6}));
+  EXPECT_EQ(split->report.isolated, 2);
+  EXPECT_EQ(split->report.counted, 3);
+  EXPECT_EQ(split->report.dropped, 4);
+  // Off by either option, and at 5 Hz the same tracks need more than 3 frames only.
+  options.isolated_min_distance_m = 0.0;
+  split = ApplyCountRule(tracks, options, 10.0);
+  ASSERT_TRUE(split.ok());
+  EXPECT_EQ(split->report.isolated, 0);
+  options.isolated_min_distance_m = 0.06;
+  options.isolated_min_total_frames = 0;
+  split = ApplyCountRule(tracks, options, 10.0);
+  ASSERT_TRUE(split.ok());
+  EXPECT_EQ(split->report.isolated, 0);
+  options.isolated_min_total_frames = -1;
+  EXPECT_FALSE(options.Validate().ok());
+  options.isolated_min_total_frames = 3;
+  options.isolated_min_distance_m = -0.01;
+  EXPECT_FALSE(options.Validate().ok());
 }
 
 }  // namespace
