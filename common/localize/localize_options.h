@@ -201,7 +201,9 @@ struct LocalizeOptions {
     // Tuning row 403 at 10 Hz, four sessions, 07-04 / 07-19 / 08-13 (06-12 unchanged): masks
     // -3.0 / -2.9 / +3.6 % -> +0.9 / +2.0 / +4.2 % (misses 14 / 13 / 4 -> 7 / 6 / 3); built-in
     // -14.3 / -5.9 / +6.8 % -> -10.8 / -1.5 / +10.4 %. 8 cm read the same sums of absolute
-    // errors with one more error event; more than 2 frames read worse. At 5 Hz it counts
+    // errors with 133 error events against 129; more than 2 frames read worse. Held out (rows
+    // 406, 407, 401 at 10 Hz) the error events fell (masks 153 -> 119, built-in 351 -> 340) but
+    // the sums of absolute errors did not (13.7 -> 14.6 and 56.6 -> 56.4). At 5 Hz it counts
     // nothing more: where the fragment merge runs, min_total_frames already counts these.
     // `--param count.isolated_min_total_frames=0` turns it off.
     c.isolated_min_total_frames = 3;
