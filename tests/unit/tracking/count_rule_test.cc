@@ -216,7 +216,7 @@ TEST(CountRuleTest, IsolatedTracksSeenOftenCountWhereNoCountedTrackIs) {
   EXPECT_EQ(split->report.isolated, 2);
   EXPECT_EQ(split->report.counted, 3);
   EXPECT_EQ(split->report.dropped, 4);
-  // Off by either option, and at 5 Hz the same tracks need more than 3 frames only.
+  // Off by either option.
   options.isolated_min_distance_m = 0.0;
   split = ApplyCountRule(tracks, options, 10.0);
   ASSERT_TRUE(split.ok());
